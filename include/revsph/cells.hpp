@@ -1,0 +1,97 @@
+// Cell list over integer lattice coordinates: cells at least one support
+// radius wide, periodic along any axis, particles sorted by cell (a stable
+// counting sort, so the order is canonical for a given state history). Which
+// cell a particle lands in never changes a result: sums over neighbours are
+// integers, so their order does not matter.
+#pragma once
+
+#include "revsph/lattice.hpp"
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace revsph {
+
+template <int Dim>
+struct CellGrid {
+  std::array<std::int64_t, Dim> count{};   // cells per axis
+  std::array<int128, Dim> extent{};        // box extent per axis, lattice units
+  std::array<bool, Dim> periodic{};
+  std::vector<std::uint32_t> start;        // first sorted slot of each cell, size cells + 1
+  std::vector<std::int32_t> neighbours;    // 3^Dim neighbour cells per cell, -1 where outside
+  static constexpr int stencil = Dim == 2 ? 9 : 27;
+
+  std::int64_t cells() const {
+    std::int64_t total = 1;
+    for (int axis = 0; axis < Dim; ++axis) total *= count[axis];
+    return total;
+  }
+
+  // extent_quanta: box size in lattice units; support_quanta: support radius
+  // in lattice units (rounded up).
+  void build(const std::array<double, Dim>& extent_quanta, double support_quanta,
+             const std::array<bool, Dim>& periodic_axes) {
+    for (int axis = 0; axis < Dim; ++axis) {
+      periodic[axis] = periodic_axes[axis];
+      extent[axis] = static_cast<int128>(extent_quanta[axis]);
+      extent_real[axis] = extent_quanta[axis];
+      // Slightly wider than R, so rounding of the cell index cannot drop a pair.
+      double n = std::floor(extent_quanta[axis] / (support_quanta * (1.0 + 1e-9) + 1.0));
+      count[axis] = std::max<std::int64_t>(1, static_cast<std::int64_t>(n));
+    }
+    const std::int64_t total = cells();
+    start.assign(total + 1, 0);
+    neighbours.assign(total * stencil, -1);
+    for (std::int64_t cell = 0; cell < total; ++cell) {
+      std::array<std::int64_t, Dim> index{};
+      std::int64_t rest = cell;
+      for (int axis = 0; axis < Dim; ++axis) {
+        index[axis] = rest % count[axis];
+        rest /= count[axis];
+      }
+      for (int k = 0; k < stencil; ++k) {
+        int code = k;
+        std::int64_t linear = 0, stride = 1;
+        bool inside = true;
+        for (int axis = 0; axis < Dim; ++axis) {
+          std::int64_t j = index[axis] + (code % 3) - 1;
+          code /= 3;
+          if (j < 0 || j >= count[axis]) {
+            if (periodic[axis] && count[axis] >= 3) j = (j + count[axis]) % count[axis];
+            else inside = false;
+          }
+          linear += j * stride;
+          stride *= count[axis];
+        }
+        // With fewer than 3 cells on a periodic axis the stencil would repeat a
+        // cell; such boxes are refused by the scene check (>= 3 supports).
+        neighbours[cell * stencil + k] = inside ? static_cast<std::int32_t>(linear) : -1;
+      }
+    }
+  }
+
+  // Cell of a lattice coordinate q in [0, extent): floor(q * count / extent),
+  // exact in 128-bit integers.
+  template <class Number>
+  std::int64_t cell_of(const std::array<Number, Dim>& q) const {
+    std::int64_t linear = 0, stride = 1;
+    for (int axis = 0; axis < Dim; ++axis) {
+      std::int64_t j;
+      if constexpr (NumberTraits<Number>::is_lattice) {
+        int128 value = NumberTraits<Number>::widen(q[axis]);
+        j = static_cast<std::int64_t>(value * count[axis] / extent[axis]);
+      } else {
+        j = static_cast<std::int64_t>(std::floor(q[axis] * static_cast<double>(count[axis]) /
+                                                 static_cast<double>(extent_real[axis])));
+      }
+      j = std::min<std::int64_t>(std::max<std::int64_t>(j, 0), count[axis] - 1);
+      linear += j * stride;
+      stride *= count[axis];
+    }
+    return linear;
+  }
+  std::array<double, Dim> extent_real{}; // box extent in state units, for the float reference
+};
+
+} // namespace revsph

@@ -1,0 +1,67 @@
+// The runtime face of the engine: a scene in, a stepper out, with the
+// dimension and number type chosen once, here, at the top.
+#pragma once
+
+#include "revsph/lattice.hpp"
+#include "revsph/scene.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace revsph {
+
+struct EnergyReport {
+  double kinetic = 0;       // J (per metre of depth in 2D)
+  double internal = 0;      // fluid internal energy
+  double gravitational = 0; // m g z relative to the box's lower corner
+  double wall = 0;          // internal energy of the wall particles
+  double total() const { return kinetic + internal + gravitational + wall; }
+};
+
+struct CompareReport {
+  std::int64_t particles_differing = 0;
+  std::string max_lattice_difference = "0"; // lattice units (integer); metres for the float reference
+  double max_position_difference = 0;       // m
+  bool exact = true;
+};
+
+struct EngineInfo {
+  std::int64_t fluid_particles = 0;
+  std::int64_t wall_particles = 0;
+  LatticeChoice lattice;
+  double dt = 0;             // s
+  double support_radius = 0; // m
+  double particle_mass = 0;  // kg (per metre of depth in 2D)
+  std::int64_t cells = 0;
+  std::vector<std::string> irreversible_terms; // empty when bit-reversible
+};
+
+// Called every few steps with the number of steps done in the current call.
+using ProgressCallback = std::function<void(long long steps_done)>;
+
+class Engine {
+public:
+  virtual ~Engine() = default;
+  // Advances `steps` leapfrog steps. Throws RunFailure when a step cannot be
+  // completed; the state is then that at the start of the failing step.
+  virtual void advance(long long steps, const ProgressCallback& progress = {}) = 0;
+  virtual void flip_momenta() = 0;
+  virtual std::uint64_t state_hash() const = 0;
+  virtual std::vector<std::string> total_momentum() const = 0; // per axis, exact
+  virtual EnergyReport energy() = 0;
+  virtual double max_speed() const = 0; // m/s, fluid particles
+  virtual void save_reference() = 0;
+  virtual CompareReport compare_to_reference() const = 0;
+  virtual const EngineInfo& info() const = 0;
+  virtual long long steps_done() const = 0;
+  virtual double time() const = 0; // s, signed: reversed steps count back
+};
+
+// Builds particles and lattice from the scene. Throws InputError when the
+// scene cannot be put on a lattice (a forced width too narrow, say).
+std::unique_ptr<Engine> make_engine(const Scene& scene);
+
+} // namespace revsph

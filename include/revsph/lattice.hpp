@@ -1,0 +1,184 @@
+// The integer lattice: quanta, odd rounding, checked arithmetic, and the
+// choice of integer width for a scene.
+#pragma once
+
+#include <boost/multiprecision/cpp_int.hpp>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace revsph {
+
+using int128 = __int128;
+using checked_int128 = boost::multiprecision::checked_int128_t;
+
+// Width of the state numbers. Plain double is the non-lattice reference.
+enum class Width { int32, int64, int128, checked128, float64 };
+
+std::string width_name(Width width);
+bool parse_width(const std::string& text, Width& width);
+
+// Odd-symmetric rounding to the nearest integer, halves away from zero:
+// round(-y) == -round(y) exactly, which momentum-flip reversal needs.
+inline double round_odd(double y) { return std::round(y); }
+
+// Per-type lattice arithmetic. Every conversion and addition reports overflow
+// instead of wrapping (DESIGN.md invariant 5).
+template <class T>
+struct NumberTraits;
+
+template <class T>
+struct NativeIntegerTraits {
+  static constexpr bool is_lattice = true;
+  static constexpr int bits = sizeof(T) * 8;
+  // Largest magnitude a double may have and still convert into T.
+  static double limit() { return std::ldexp(1.0, bits - 1); }
+  static bool from_real(double y, T& out) {
+    double r = round_odd(y);
+    if (!(std::fabs(r) < limit())) return false; // also rejects NaN
+    out = static_cast<T>(r);
+    return true;
+  }
+  static double to_double(T value) { return static_cast<double>(value); }
+  static bool add(T a, T b, T& out) { return !__builtin_add_overflow(a, b, &out); }
+  static bool sub(T a, T b, T& out) { return !__builtin_sub_overflow(a, b, &out); }
+  static bool negate(T a, T& out) { return !__builtin_sub_overflow(T(0), a, &out); }
+  // Two's-complement 128-bit image, for hashing and exact comparison.
+  static int128 widen(T value) { return static_cast<int128>(value); }
+};
+
+template <>
+struct NumberTraits<std::int32_t> : NativeIntegerTraits<std::int32_t> {
+  static constexpr const char* name = "int32";
+};
+template <>
+struct NumberTraits<std::int64_t> : NativeIntegerTraits<std::int64_t> {
+  static constexpr const char* name = "int64";
+};
+template <>
+struct NumberTraits<int128> : NativeIntegerTraits<int128> {
+  static constexpr const char* name = "int128";
+};
+
+// Boost's checked 128-bit integer throws on overflow: slow, but an
+// independent check of the native arithmetic.
+template <>
+struct NumberTraits<checked_int128> {
+  static constexpr bool is_lattice = true;
+  static constexpr int bits = 128;
+  static constexpr const char* name = "checked128";
+  static double limit() { return std::ldexp(1.0, 127); }
+  static bool from_real(double y, checked_int128& out) {
+    double r = round_odd(y);
+    if (!(std::fabs(r) < limit())) return false;
+    if (std::fabs(r) < 9.0e18) {
+      out = checked_int128(static_cast<long long>(r));
+    } else {
+      out = checked_int128(r);
+    }
+    return true;
+  }
+  static double to_double(const checked_int128& value) { return value.convert_to<double>(); }
+  static bool add(const checked_int128& a, const checked_int128& b, checked_int128& out) {
+    try {
+      out = a + b;
+      return fits(out);
+    } catch (const std::overflow_error&) {
+      return false;
+    }
+  }
+  static bool sub(const checked_int128& a, const checked_int128& b, checked_int128& out) {
+    try {
+      out = a - b;
+      return fits(out);
+    } catch (const std::overflow_error&) {
+      return false;
+    }
+  }
+  static bool negate(const checked_int128& a, checked_int128& out) {
+    out = -a;
+    return fits(out);
+  }
+  // Boost's signed-magnitude range is +-(2^128 - 1); the lattice keeps to the
+  // two's-complement range of the native type so both modes agree bit for bit.
+  static bool fits(const checked_int128& value) {
+    static const checked_int128 upper = (checked_int128(1) << 127) - 1;
+    static const checked_int128 lower = -(checked_int128(1) << 127);
+    return value <= upper && value >= lower;
+  }
+  static int128 widen(const checked_int128& value) {
+    checked_int128 magnitude = value < 0 ? checked_int128(-value) : value;
+    auto low = static_cast<std::uint64_t>(magnitude & checked_int128(~std::uint64_t(0)));
+    auto high = static_cast<std::uint64_t>(magnitude >> 64);
+    auto bits_value = static_cast<unsigned __int128>(high) << 64 | low;
+    int128 result = static_cast<int128>(bits_value);
+    return value < 0 ? -result : result;
+  }
+};
+
+// Plain double: positions in metres and momenta in kg m/s, nothing rounded.
+// The reference for cost and accuracy; not reversible.
+template <>
+struct NumberTraits<double> {
+  static constexpr bool is_lattice = false;
+  static constexpr int bits = 64;
+  static constexpr const char* name = "double";
+  static bool from_real(double y, double& out) {
+    out = y;
+    return std::isfinite(y);
+  }
+  static double to_double(double value) { return value; }
+  static bool add(double a, double b, double& out) {
+    out = a + b;
+    return std::isfinite(out);
+  }
+  static bool sub(double a, double b, double& out) {
+    out = a - b;
+    return std::isfinite(out);
+  }
+  static bool negate(double a, double& out) {
+    out = -a;
+    return true;
+  }
+};
+
+// Quanta of the lattice: q = round(x / dq), p = round(m v / dp), both powers
+// of two so that conversions are exact scalings.
+struct Quanta {
+  int position_exponent = 0; // dq = 2^position_exponent m
+  int momentum_exponent = 0; // dp = 2^momentum_exponent kg m/s (per metre of depth in 2D)
+  double position() const { return std::ldexp(1.0, position_exponent); }
+  double momentum() const { return std::ldexp(1.0, momentum_exponent); }
+};
+
+// What a scene asks of the lattice, and what the choice made of it.
+struct LatticeRequest {
+  Width width = Width::int64;
+  bool width_automatic = true;
+  double position_resolution = 1e-9; // m
+  double velocity_resolution = 1e-9; // m/s
+  double max_speed = 100.0;          // m/s
+  int headroom_bits = 8;
+};
+
+struct LatticeChoice {
+  Width width = Width::int64;
+  Quanta quanta;
+  int bits_extent = 0;  // bits for the largest coordinate, sign included
+  int bits_momentum = 0; // bits for the largest expected momentum, sign included
+  int bits_needed = 0;  // the larger of the two plus headroom
+  int bits_available = 0;
+  std::string reason;
+};
+
+// Picks quanta from the resolutions and, for an automatic width, the
+// narrowest integer that holds extent and momentum with headroom. Throws
+// std::invalid_argument naming the bits when a forced width is too narrow.
+LatticeChoice choose_lattice(const LatticeRequest& request, double extent, double min_mass,
+                             double max_mass);
+
+int width_bits(Width width);
+
+} // namespace revsph

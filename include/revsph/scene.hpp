@@ -1,0 +1,96 @@
+// A parsed scene: everything the engine is asked to do, validated, in SI
+// units. Data flows one way: scene file -> Scene -> particles + terms.
+#pragma once
+
+#include "revsph/eos.hpp"
+#include "revsph/kernels.hpp"
+#include "revsph/lattice.hpp"
+
+#include <array>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace revsph {
+
+using Vector3 = std::array<double, 3>;
+
+// Bad input: the message is one line, "where: key: what".
+struct InputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct FluidBlock {
+  Vector3 lower{0, 0, 0};
+  Vector3 upper{0, 0, 0};
+};
+
+enum class InitialVelocity { rest, uniform, taylor_green };
+
+struct Scene {
+  std::string name;
+  std::string description;
+  std::string source_path; // file the scene came from, or "<embedded>"
+  std::string source_text; // the TOML text as read, before --set overrides
+  std::vector<std::string> overrides; // the --set arguments applied
+
+  int dimension = 2;
+
+  // [domain]: the fluid region [0, size]; walls lie outside it on
+  // non-periodic axes.
+  Vector3 size{1, 1, 1};
+  std::array<bool, 3> periodic{false, false, false};
+  int wall_layers = 3;
+
+  // [particles]
+  double spacing = 0.01; // m
+
+  // [kernel]
+  KernelType kernel = KernelType::wendland_c2;
+  double support_factor = 3.0; // support radius R in units of spacing
+
+  // [material]
+  Eos eos;
+  double density = 1000.0;  // kg/m^3, reference (liquid) or initial (gas)
+  double pressure = 0.0;    // Pa, initial gas pressure (ideal gas: K = P / rho^gamma)
+
+  // [gravity]
+  Vector3 gravity{0, 0, 0}; // m/s^2
+
+  // [lattice]
+  LatticeRequest lattice;
+
+  // [time]
+  double dt = 0.0;        // s; 0 means from the Courant number
+  double courant = 0.1;   // dt = courant * R / c
+  long long steps = 1000; // default step count for run and roundtrip
+
+  // [initial]
+  InitialVelocity initial_velocity = InitialVelocity::rest;
+  Vector3 uniform_velocity{0, 0, 0}; // m/s
+  double velocity_amplitude = 0.0;   // m/s, Taylor-Green
+  bool hydrostatic = false;          // liquid: hydrostatic pressure in the blocks at t = 0
+  double jitter = 0.0;               // fraction of spacing, uniform random offset
+  unsigned long long seed = 1;
+
+  std::vector<FluidBlock> fluid;
+
+  double support_radius() const { return support_factor * spacing; }
+  // The computational box: size plus the wall layers and one spacing of
+  // margin on every non-periodic axis.
+  Vector3 box_lower() const;
+  Vector3 box_upper() const;
+  double time_step() const; // dt, or the Courant estimate
+  bool has_walls() const;
+};
+
+// Parses and validates. Throws InputError with one line naming file, line
+// and key. `overrides` are "section.key=value" strings (--set).
+Scene parse_scene_file(const std::string& path, const std::vector<std::string>& overrides);
+Scene parse_scene_text(const std::string& text, const std::string& source_name,
+                       const std::vector<std::string>& overrides);
+
+// The scene compiled into the binary (cases/dam_break_coarse.toml).
+const char* default_scene_text();
+
+} // namespace revsph

@@ -1,0 +1,543 @@
+// The stepper: kick-drift-kick leapfrog as integer shears on the lattice.
+//   kick  p += K(q)   K: rounded pair impulses, a function of positions only
+//   drift q += D(p)   D(p) = round(p dp dt / (m dq)), odd in p
+// so that flip, step, flip undoes a step bit for bit.
+#pragma once
+
+#include "revsph/cells.hpp"
+#include "revsph/engine.hpp"
+#include "revsph/failure.hpp"
+#include "revsph/kernels.hpp"
+#include "revsph/neighbour_loop.hpp"
+#include "revsph/particles.hpp"
+#include "revsph/setup.hpp"
+#include "revsph/terms/density.hpp"
+#include "revsph/terms/pressure.hpp"
+
+#include <boost/multiprecision/cpp_int.hpp>
+#include <cstring>
+#include <sstream>
+
+namespace revsph {
+
+template <int Dim, class Number>
+class Simulation final : public Engine {
+  using Traits = NumberTraits<Number>;
+
+public:
+  Simulation(const Scene& scene, const LatticeChoice& lattice);
+
+  void advance(long long steps, const ProgressCallback& progress) override;
+  void flip_momenta() override;
+  std::uint64_t state_hash() const override;
+  std::vector<std::string> total_momentum() const override;
+  EnergyReport energy() override;
+  double max_speed() const override;
+  void save_reference() override;
+  CompareReport compare_to_reference() const override;
+  const EngineInfo& info() const override { return info_; }
+  long long steps_done() const override { return steps_; }
+  double time() const override { return static_cast<double>(signed_steps_) * dt_; }
+
+private:
+  void step();
+  void sort_by_cell();
+  void compute_density();
+  void compute_pressure();
+  void compute_impulses();
+  void compute_forces(); // sort, density, pressure, impulses at the current q
+  template <class Body>
+  void with_kernel(Body&& body) const;
+  void kick();
+  void drift();
+  std::vector<std::uint32_t> slots_by_id() const;
+  void keep_last_good();
+  void restore_last_good();
+
+  Scene scene_;
+  EngineInfo info_;
+  Eos eos_;
+  double dt_ = 0;
+  double position_quantum_ = 1; // m per state unit
+  double momentum_quantum_ = 1; // kg m/s per state unit
+  double impulse_scale_ = 0;    // (dt/2) / dp
+  double drift_scale_ = 0;      // dt dp / dq, divided by the particle mass
+  double density_quantum_ = 0;  // kg/m^3 per density count
+  std::array<double, Dim> gravity_{};
+  std::array<double, Dim> box_lower_{};
+
+  Geometry<Dim, Number> geometry_;
+  CellGrid<Dim> grid_;
+  ParticleSet<Dim, Number> particles_;
+  ParticleSet<Dim, Number> scratch_;
+  ParticleSet<Dim, Number> last_good_;
+  std::vector<std::uint32_t> order_;
+  std::vector<std::int64_t> cell_of_slot_;
+  std::vector<std::uint32_t> cell_fill_;
+  std::vector<std::int64_t> density_count_;
+  std::vector<double> pressure_factor_;
+  std::array<std::vector<Number>, Dim> impulse_;
+  bool forces_valid_ = false;
+  FailureSlot failure_;
+
+  long long steps_ = 0;
+  long long signed_steps_ = 0;
+  int direction_ = 1;
+
+  std::array<std::vector<Number>, Dim> reference_position_;
+  std::array<std::vector<Number>, Dim> reference_momentum_;
+};
+
+// ---------------------------------------------------------------------------
+
+template <int Dim, class Number>
+Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lattice)
+    : scene_(scene), eos_(scene.eos) {
+  info_.lattice = lattice;
+  dt_ = scene.time_step();
+  info_.dt = dt_;
+  info_.support_radius = scene.support_radius();
+  if constexpr (Traits::is_lattice) {
+    position_quantum_ = lattice.quanta.position();
+    momentum_quantum_ = lattice.quanta.momentum();
+  } else {
+    info_.irreversible_terms.push_back("plain double state (no lattice): rounding is not reversible");
+  }
+  impulse_scale_ = 0.5 * dt_ / momentum_quantum_;
+  drift_scale_ = dt_ * momentum_quantum_ / position_quantum_;
+  density_quantum_ = std::ldexp(1.0, static_cast<int>(std::floor(std::log2(scene.density))) - 40);
+  for (int axis = 0; axis < Dim; ++axis) gravity_[axis] = scene.gravity[axis];
+
+  const Vector3 lower = scene.box_lower();
+  const Vector3 upper = scene.box_upper();
+  std::array<double, Dim> extent_quanta{};
+  std::array<bool, Dim> periodic{};
+  for (int axis = 0; axis < Dim; ++axis) {
+    box_lower_[axis] = lower[axis];
+    extent_quanta[axis] = std::round((upper[axis] - lower[axis]) / position_quantum_);
+    periodic[axis] = scene.periodic[axis];
+    Traits::from_real(extent_quanta[axis], geometry_.extent[axis]);
+    if constexpr (Traits::is_lattice) {
+      geometry_.half_extent[axis] = geometry_.extent[axis] / 2;
+    } else {
+      geometry_.half_extent[axis] = geometry_.extent[axis] / 2.0;
+    }
+    geometry_.periodic[axis] = periodic[axis];
+  }
+  geometry_.position_quantum = position_quantum_;
+  geometry_.support = scene.support_radius();
+  geometry_.support_squared = geometry_.support * geometry_.support;
+  grid_.build(extent_quanta, geometry_.support / position_quantum_, periodic);
+  info_.cells = grid_.cells();
+
+  // Particles onto the lattice.
+  InitialParticles initial = generate_particles(scene);
+  const std::size_t count = initial.size();
+  particles_.resize(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    particles_.mass[i] = initial.mass[i];
+    particles_.kind[i] = initial.kind[i];
+    particles_.id[i] = static_cast<std::int64_t>(i);
+    (initial.kind[i] == Kind::fluid ? info_.fluid_particles : info_.wall_particles)++;
+    for (int axis = 0; axis < Dim; ++axis) {
+      double q = (initial.position[i][axis] - box_lower_[axis]) / position_quantum_;
+      double p = initial.mass[i] * initial.velocity[i][axis] / momentum_quantum_;
+      if (!Traits::from_real(q, particles_.position[axis][i]) || !Traits::from_real(p, particles_.momentum[axis][i])) {
+        throw InputError(scene.source_path + ": lattice: particle " + std::to_string(i) +
+                         " does not fit the " + width_name(lattice.width) + " lattice");
+      }
+    }
+  }
+  info_.particle_mass = count ? particles_.mass[0] : 0.0;
+
+  order_.resize(count);
+  cell_of_slot_.resize(count);
+  cell_fill_.resize(grid_.cells());
+  density_count_.resize(count);
+  pressure_factor_.resize(count);
+  for (int axis = 0; axis < Dim; ++axis) impulse_[axis].assign(count, Number(0));
+  scratch_.resize(count);
+  last_good_.resize(count);
+
+  // Per-particle constants from the initial SPH density on the lattice, so
+  // the start state has the intended pressure everywhere, free surfaces and
+  // walls included (the reference-density fix of Kincl & Pavelka 2023).
+  sort_by_cell();
+  compute_density();
+  std::vector<double> hydrostatic(count);
+  for (std::size_t slot = 0; slot < count; ++slot) hydrostatic[slot] = initial.hydrostatic_pressure[particles_.id[slot]];
+  for (std::size_t slot = 0; slot < count; ++slot) {
+    const double rho = static_cast<double>(density_count_[slot]) * density_quantum_;
+    switch (eos_.type) {
+    case EosType::liquid:
+      particles_.constant[slot] = rho - hydrostatic[slot] / (eos_.sound_speed * eos_.sound_speed);
+      break;
+    case EosType::ideal_gas:
+      particles_.constant[slot] = scene.pressure / math::power(scene.density, eos_.gamma);
+      break;
+    case EosType::isothermal: particles_.constant[slot] = 0.0; break;
+    }
+  }
+  compute_forces();
+}
+
+template <int Dim, class Number>
+template <class Body>
+void Simulation<Dim, Number>::with_kernel(Body&& body) const {
+  if (scene_.kernel == KernelType::wendland_c2) body(WendlandC2<Dim>(geometry_.support));
+  else body(CubicSpline<Dim>(geometry_.support));
+}
+
+template <int Dim, class Number>
+void Simulation<Dim, Number>::sort_by_cell() {
+  const std::size_t count = particles_.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t slot = 0; slot < count; ++slot) {
+    std::array<Number, Dim> q;
+    for (int axis = 0; axis < Dim; ++axis) q[axis] = particles_.position[axis][slot];
+    cell_of_slot_[slot] = grid_.cell_of(q);
+  }
+  // Stable counting sort by cell.
+  std::fill(grid_.start.begin(), grid_.start.end(), 0u);
+  for (std::size_t slot = 0; slot < count; ++slot) grid_.start[cell_of_slot_[slot] + 1]++;
+  for (std::size_t cell = 0; cell + 1 < grid_.start.size(); ++cell) grid_.start[cell + 1] += grid_.start[cell];
+  std::copy(grid_.start.begin(), grid_.start.end() - 1, cell_fill_.begin());
+  for (std::size_t slot = 0; slot < count; ++slot) order_[cell_fill_[cell_of_slot_[slot]]++] = static_cast<std::uint32_t>(slot);
+  particles_.permute(order_, scratch_);
+  // cell_of_slot_ now follows the new order.
+  for (std::size_t cell = 0; cell + 1 < grid_.start.size(); ++cell) {
+    for (std::uint32_t slot = grid_.start[cell]; slot < grid_.start[cell + 1]; ++slot) cell_of_slot_[slot] = static_cast<std::int64_t>(cell);
+  }
+}
+
+template <int Dim, class Number>
+void Simulation<Dim, Number>::compute_density() {
+  const std::size_t count = particles_.size();
+  const double inverse_quantum = 1.0 / density_quantum_;
+  with_kernel([&](const auto& kernel) {
+#pragma omp parallel for schedule(static)
+    for (std::size_t a = 0; a < count; ++a) {
+      DensitySummation<std::decay_t<decltype(kernel)>> term{kernel, particles_.mass.data(), inverse_quantum};
+      for_each_neighbour(particles_, grid_, geometry_, a, cell_of_slot_[a], term);
+      density_count_[a] = term.sum;
+    }
+  });
+}
+
+template <int Dim, class Number>
+void Simulation<Dim, Number>::compute_pressure() {
+  const std::size_t count = particles_.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < count; ++a) {
+    const double rho = static_cast<double>(density_count_[a]) * density_quantum_;
+    const double pressure = eos_.pressure(rho, particles_.constant[a]);
+    pressure_factor_[a] = pressure / (rho * rho);
+    if (!std::isfinite(pressure_factor_[a]) || !(rho > 0)) failure_.record(particles_.id[a], "non-finite pressure (density not positive?)");
+  }
+  failure_.raise_if_failed(steps_);
+}
+
+template <int Dim, class Number>
+void Simulation<Dim, Number>::compute_impulses() {
+  const std::size_t count = particles_.size();
+  with_kernel([&](const auto& kernel) {
+    using Kernel = std::decay_t<decltype(kernel)>;
+#pragma omp parallel for schedule(static)
+    for (std::size_t a = 0; a < count; ++a) {
+      if (particles_.kind[a] != Kind::fluid) continue;
+      PressureImpulse<Kernel, Number, Dim> term{kernel, particles_.mass.data(), pressure_factor_.data(),
+                                                particles_.mass[a], pressure_factor_[a], impulse_scale_};
+      for_each_neighbour(particles_, grid_, geometry_, a, cell_of_slot_[a], term);
+      // Gravity: a constant impulse per particle, m g dt/2 rounded once.
+      for (int axis = 0; axis < Dim; ++axis) {
+        if (gravity_[axis] == 0.0) continue;
+        Number impulse;
+        term.fits &= Traits::from_real(particles_.mass[a] * gravity_[axis] * impulse_scale_, impulse);
+        term.fits &= Traits::add(term.sum[axis], impulse, term.sum[axis]);
+      }
+      if (!term.finite) failure_.record(particles_.id[a], "non-finite force");
+      else if (!term.fits) failure_.record(particles_.id[a], "lattice overflow in the impulse");
+      for (int axis = 0; axis < Dim; ++axis) impulse_[axis][a] = term.sum[axis];
+    }
+  });
+  failure_.raise_if_failed(steps_);
+}
+
+template <int Dim, class Number>
+void Simulation<Dim, Number>::compute_forces() {
+  sort_by_cell();
+  compute_density();
+  compute_pressure();
+  compute_impulses();
+  forces_valid_ = true;
+}
+
+template <int Dim, class Number>
+void Simulation<Dim, Number>::kick() {
+  const std::size_t count = particles_.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < count; ++a) {
+    if (particles_.kind[a] != Kind::fluid) continue;
+    for (int axis = 0; axis < Dim; ++axis) {
+      if (!Traits::add(particles_.momentum[axis][a], impulse_[axis][a], particles_.momentum[axis][a])) {
+        failure_.record(particles_.id[a], "lattice overflow in the momentum");
+      }
+    }
+  }
+  failure_.raise_if_failed(steps_);
+}
+
+template <int Dim, class Number>
+void Simulation<Dim, Number>::drift() {
+  const std::size_t count = particles_.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < count; ++a) {
+    if (particles_.kind[a] != Kind::fluid) continue;
+    const double scale = drift_scale_ / particles_.mass[a];
+    for (int axis = 0; axis < Dim; ++axis) {
+      Number displacement;
+      Number& q = particles_.position[axis][a];
+      if (!Traits::from_real(Traits::to_double(particles_.momentum[axis][a]) * scale, displacement) ||
+          !Traits::add(q, displacement, q)) {
+        failure_.record(particles_.id[a], "lattice overflow in the position");
+        continue;
+      }
+      if (geometry_.periodic[axis]) {
+        if (q >= geometry_.extent[axis]) q -= geometry_.extent[axis];
+        else if (q < Number(0)) q += geometry_.extent[axis];
+      } else if (q < Number(0) || q >= geometry_.extent[axis]) {
+        failure_.record(particles_.id[a], "particle left the domain");
+      }
+    }
+  }
+  failure_.raise_if_failed(steps_);
+}
+
+template <int Dim, class Number>
+void Simulation<Dim, Number>::keep_last_good() {
+  const std::size_t count = particles_.size();
+  for (int axis = 0; axis < Dim; ++axis) {
+    std::copy(particles_.position[axis].begin(), particles_.position[axis].end(), last_good_.position[axis].begin());
+    std::copy(particles_.momentum[axis].begin(), particles_.momentum[axis].end(), last_good_.momentum[axis].begin());
+  }
+  std::copy(particles_.mass.begin(), particles_.mass.end(), last_good_.mass.begin());
+  std::copy(particles_.constant.begin(), particles_.constant.end(), last_good_.constant.begin());
+  std::copy(particles_.kind.begin(), particles_.kind.end(), last_good_.kind.begin());
+  std::copy(particles_.id.begin(), particles_.id.begin() + count, last_good_.id.begin());
+}
+
+template <int Dim, class Number>
+void Simulation<Dim, Number>::restore_last_good() {
+  std::swap(particles_, last_good_);
+  last_good_.resize(particles_.size());
+  forces_valid_ = false;
+}
+
+template <int Dim, class Number>
+void Simulation<Dim, Number>::step() {
+  kick();
+  drift();
+  compute_forces();
+  kick();
+}
+
+template <int Dim, class Number>
+void Simulation<Dim, Number>::advance(long long steps, const ProgressCallback& progress) {
+  if (!forces_valid_) compute_forces();
+  const long long report_every = std::max(1LL, steps / 100);
+  for (long long done = 0; done < steps; ++done) {
+    keep_last_good();
+    try {
+      step();
+    } catch (const RunFailure&) {
+      restore_last_good();
+      throw;
+    }
+    ++steps_;
+    signed_steps_ += direction_;
+    if (progress && ((done + 1) % report_every == 0 || done + 1 == steps)) progress(done + 1);
+  }
+}
+
+template <int Dim, class Number>
+void Simulation<Dim, Number>::flip_momenta() {
+  const std::size_t count = particles_.size();
+  for (int axis = 0; axis < Dim; ++axis) {
+    for (std::size_t a = 0; a < count; ++a) {
+      if (!Traits::negate(particles_.momentum[axis][a], particles_.momentum[axis][a])) {
+        throw RunFailure("lattice overflow negating the momentum", steps_, particles_.id[a]);
+      }
+    }
+  }
+  direction_ = -direction_;
+  // K(q) does not depend on p: the cached impulses stay valid.
+}
+
+template <int Dim, class Number>
+std::vector<std::uint32_t> Simulation<Dim, Number>::slots_by_id() const {
+  std::vector<std::uint32_t> slot(particles_.size());
+  for (std::size_t a = 0; a < particles_.size(); ++a) slot[particles_.id[a]] = static_cast<std::uint32_t>(a);
+  return slot;
+}
+
+template <int Dim, class Number>
+std::uint64_t Simulation<Dim, Number>::state_hash() const {
+  // FNV-1a over (q, p) of every particle in id order; integers as 128-bit
+  // two's complement so equal states hash equal whatever the width.
+  std::uint64_t hash = 1469598103934665603ull;
+  auto mix = [&](const void* data, std::size_t bytes) {
+    const auto* byte = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < bytes; ++i) {
+      hash ^= byte[i];
+      hash *= 1099511628211ull;
+    }
+  };
+  for (std::uint32_t a : slots_by_id()) {
+    for (int axis = 0; axis < Dim; ++axis) {
+      for (const Number* value : {&particles_.position[axis][a], &particles_.momentum[axis][a]}) {
+        if constexpr (Traits::is_lattice) {
+          int128 wide = Traits::widen(*value);
+          mix(&wide, sizeof wide);
+        } else {
+          mix(value, sizeof(double));
+        }
+      }
+    }
+  }
+  return hash;
+}
+
+template <int Dim, class Number>
+std::vector<std::string> Simulation<Dim, Number>::total_momentum() const {
+  std::vector<std::string> result;
+  for (int axis = 0; axis < Dim; ++axis) {
+    if constexpr (Traits::is_lattice) {
+      boost::multiprecision::cpp_int sum = 0;
+      for (std::size_t a = 0; a < particles_.size(); ++a) {
+        if (particles_.kind[a] != Kind::fluid) continue;
+        int128 wide = Traits::widen(particles_.momentum[axis][a]);
+        auto high = static_cast<std::int64_t>(wide >> 64);
+        auto low = static_cast<std::uint64_t>(wide);
+        boost::multiprecision::cpp_int value = high;
+        value <<= 64;
+        value += low;
+        sum += value;
+      }
+      result.push_back(sum.str());
+    } else {
+      double sum = 0;
+      for (std::size_t a = 0; a < particles_.size(); ++a) {
+        if (particles_.kind[a] == Kind::fluid) sum += particles_.momentum[axis][a];
+      }
+      std::ostringstream text;
+      text.precision(17);
+      text << sum;
+      result.push_back(text.str());
+    }
+  }
+  return result;
+}
+
+template <int Dim, class Number>
+EnergyReport Simulation<Dim, Number>::energy() {
+  if (!forces_valid_) compute_forces();
+  EnergyReport report;
+  for (std::size_t a = 0; a < particles_.size(); ++a) {
+    const double mass = particles_.mass[a];
+    const double rho = static_cast<double>(density_count_[a]) * density_quantum_;
+    const double internal = mass * eos_.internal_energy(rho, particles_.constant[a]);
+    if (particles_.kind[a] == Kind::wall) {
+      report.wall += internal;
+      continue;
+    }
+    report.internal += internal;
+    double p2 = 0;
+    for (int axis = 0; axis < Dim; ++axis) {
+      const double p = Traits::to_double(particles_.momentum[axis][a]) * momentum_quantum_;
+      p2 += p * p;
+      const double x = Traits::to_double(particles_.position[axis][a]) * position_quantum_;
+      report.gravitational -= mass * gravity_[axis] * x;
+    }
+    report.kinetic += p2 / (2.0 * mass);
+  }
+  return report;
+}
+
+template <int Dim, class Number>
+double Simulation<Dim, Number>::max_speed() const {
+  double largest = 0;
+  for (std::size_t a = 0; a < particles_.size(); ++a) {
+    if (particles_.kind[a] != Kind::fluid) continue;
+    double p2 = 0;
+    for (int axis = 0; axis < Dim; ++axis) {
+      const double p = Traits::to_double(particles_.momentum[axis][a]) * momentum_quantum_;
+      p2 += p * p;
+    }
+    largest = std::max(largest, std::sqrt(p2) / particles_.mass[a]);
+  }
+  return largest;
+}
+
+template <int Dim, class Number>
+void Simulation<Dim, Number>::save_reference() {
+  const auto slot = slots_by_id();
+  for (int axis = 0; axis < Dim; ++axis) {
+    reference_position_[axis].resize(slot.size());
+    reference_momentum_[axis].resize(slot.size());
+    for (std::size_t id = 0; id < slot.size(); ++id) {
+      reference_position_[axis][id] = particles_.position[axis][slot[id]];
+      reference_momentum_[axis][id] = particles_.momentum[axis][slot[id]];
+    }
+  }
+}
+
+template <int Dim, class Number>
+CompareReport Simulation<Dim, Number>::compare_to_reference() const {
+  CompareReport report;
+  const auto slot = slots_by_id();
+  int128 largest = 0;
+  double largest_real = 0;
+  for (std::size_t id = 0; id < slot.size(); ++id) {
+    bool differs = false;
+    for (int axis = 0; axis < Dim; ++axis) {
+      const Number& q = particles_.position[axis][slot[id]];
+      const Number& p = particles_.momentum[axis][slot[id]];
+      if constexpr (Traits::is_lattice) {
+        // Periodic positions differ by the nearest image.
+        int128 dq = Traits::widen(geometry_.separation(q, reference_position_[axis][id], axis));
+        if (dq < 0) dq = -dq;
+        int128 dp = Traits::widen(p) - Traits::widen(reference_momentum_[axis][id]);
+        if (dp < 0) dp = -dp;
+        largest = std::max(largest, std::max(dq, dp));
+        largest_real = std::max(largest_real, static_cast<double>(dq) * position_quantum_);
+        differs |= dq != 0 || dp != 0;
+      } else {
+        double dq = std::fabs(geometry_.separation(q, reference_position_[axis][id], axis));
+        double dp = std::fabs(p - reference_momentum_[axis][id]);
+        largest_real = std::max(largest_real, dq);
+        differs |= dq != 0 || dp != 0;
+      }
+    }
+    report.particles_differing += differs;
+  }
+  report.exact = report.particles_differing == 0;
+  report.max_position_difference = largest_real;
+  if constexpr (Traits::is_lattice) {
+    // int128 to decimal text.
+    std::string digits;
+    int128 value = largest;
+    do {
+      digits.insert(digits.begin(), static_cast<char>('0' + static_cast<int>(value % 10)));
+      value /= 10;
+    } while (value > 0);
+    report.max_lattice_difference = digits;
+  } else {
+    std::ostringstream text;
+    text.precision(6);
+    text << largest_real << " m";
+    report.max_lattice_difference = text.str();
+  }
+  return report;
+}
+
+} // namespace revsph

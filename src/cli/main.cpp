@@ -1,0 +1,44 @@
+// revsph: time-reversible SPH on an integer lattice.
+#include "commands.hpp"
+
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+int main(int argc, char** argv) {
+  using namespace revsph::cli;
+  CLI::App app{"revsph: time-reversible smoothed particle hydrodynamics on an integer lattice"};
+  app.set_version_flag("--version", std::string(REVSPH_VERSION) + " (" + REVSPH_GIT_COMMIT + ")");
+  app.require_subcommand(1);
+
+  CommonOptions common;
+  RunOptions run;
+  auto add_common = [&](CLI::App* command, bool threads) {
+    command->add_option("case", common.case_path, "scene file (TOML); without it the embedded dam break runs");
+    command->add_option("--set", common.overrides, "override a scene value, section.key=value (repeatable)");
+    if (threads) command->add_option("--threads", common.threads, "OpenMP threads (results do not depend on it)")->check(CLI::PositiveNumber);
+    command->add_flag("--json", common.json, "end the output with one JSON summary line");
+  };
+
+  CLI::App* run_command = app.add_subcommand("run", "advance a scene");
+  add_common(run_command, true);
+  auto* steps = run_command->add_option("--steps", run.steps, "steps to run (default: the scene's time.steps)")->check(CLI::NonNegativeNumber);
+  auto* until = run_command->add_option("--until", run.until, "simulated time to reach, s")->check(CLI::NonNegativeNumber);
+  steps->excludes(until);
+
+  CLI::App* roundtrip_command = app.add_subcommand("roundtrip", "forward N steps, flip momenta, N steps, flip, compare every integer");
+  add_common(roundtrip_command, true);
+  roundtrip_command->add_option("--steps", run.steps, "steps each way (default: the scene's time.steps)")->check(CLI::NonNegativeNumber);
+
+  CLI::App* info_command = app.add_subcommand("info", "particles, lattice width and quanta and why, dt, reversibility");
+  add_common(info_command, false);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    int code = app.exit(error);
+    return code == 0 ? 0 : 2;
+  }
+  if (*run_command) return command_run(common, run);
+  if (*roundtrip_command) return command_roundtrip(common, run);
+  return command_info(common);
+}

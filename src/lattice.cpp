@@ -1,0 +1,89 @@
+#include "revsph/lattice.hpp"
+
+#include <algorithm>
+#include <sstream>
+
+namespace revsph {
+
+std::string width_name(Width width) {
+  switch (width) {
+  case Width::int32: return "int32";
+  case Width::int64: return "int64";
+  case Width::int128: return "int128";
+  case Width::checked128: return "checked128";
+  case Width::float64: return "double";
+  }
+  return "?";
+}
+
+bool parse_width(const std::string& text, Width& width) {
+  for (Width candidate : {Width::int32, Width::int64, Width::int128, Width::checked128, Width::float64}) {
+    if (text == width_name(candidate)) {
+      width = candidate;
+      return true;
+    }
+  }
+  return false;
+}
+
+int width_bits(Width width) {
+  switch (width) {
+  case Width::int32: return 32;
+  case Width::int64: return 64;
+  case Width::int128: return 128;
+  case Width::checked128: return 128;
+  case Width::float64: return 53; // mantissa bits
+  }
+  return 0;
+}
+
+namespace {
+// Exponent e of the largest power of two 2^e that is <= value.
+int floor_log2(double value) { return static_cast<int>(std::floor(std::log2(value))); }
+// Bits for integers of magnitude up to value, sign included.
+int signed_bits(double magnitude_in_quanta) {
+  return 1 + std::max(1, static_cast<int>(std::ceil(std::log2(std::max(magnitude_in_quanta, 2.0)))));
+}
+} // namespace
+
+LatticeChoice choose_lattice(const LatticeRequest& request, double extent, double min_mass,
+                             double max_mass) {
+  LatticeChoice choice;
+  choice.quanta.position_exponent = floor_log2(request.position_resolution);
+  // dp resolves velocity_resolution for the lightest particle.
+  choice.quanta.momentum_exponent = floor_log2(min_mass * request.velocity_resolution);
+  choice.bits_extent = signed_bits(extent / choice.quanta.position());
+  choice.bits_momentum = signed_bits(max_mass * request.max_speed / choice.quanta.momentum());
+  choice.bits_needed = std::max(choice.bits_extent, choice.bits_momentum) + request.headroom_bits;
+
+  std::ostringstream why;
+  why << "extent " << extent << " m at dq = 2^" << choice.quanta.position_exponent << " m needs "
+      << choice.bits_extent << " bits; momentum " << max_mass * request.max_speed
+      << " kg m/s at dp = 2^" << choice.quanta.momentum_exponent << " needs " << choice.bits_momentum
+      << " bits; with " << request.headroom_bits << " bits headroom: " << choice.bits_needed << " bits";
+
+  if (request.width_automatic) {
+    if (choice.bits_needed <= 32) {
+      choice.width = Width::int32;
+    } else if (choice.bits_needed <= 64) {
+      choice.width = Width::int64;
+    } else if (choice.bits_needed <= 128) {
+      choice.width = Width::int128;
+    } else {
+      throw std::invalid_argument(why.str() + ", more than 128 bits: coarsen position_resolution or velocity_resolution");
+    }
+    why << " -> " << width_name(choice.width) << " (narrowest that fits)";
+  } else {
+    choice.width = request.width;
+    if (choice.width != Width::float64 && choice.bits_needed > width_bits(choice.width)) {
+      throw std::invalid_argument(why.str() + ", more than " + width_name(choice.width) + " holds (" +
+                                  std::to_string(width_bits(choice.width)) + " bits)");
+    }
+    why << " -> " << width_name(choice.width) << " (set by the scene)";
+  }
+  choice.bits_available = width_bits(choice.width);
+  choice.reason = why.str();
+  return choice;
+}
+
+} // namespace revsph

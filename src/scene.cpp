@@ -1,0 +1,287 @@
+#include "revsph/scene.hpp"
+#include "revsph/scene_values.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
+namespace revsph {
+
+bool parse_kernel(const std::string& text, KernelType& type) {
+  if (text == "wendland_c2") type = KernelType::wendland_c2;
+  else if (text == "cubic_spline") type = KernelType::cubic_spline;
+  else return false;
+  return true;
+}
+std::string kernel_name(KernelType type) {
+  return type == KernelType::wendland_c2 ? "wendland_c2" : "cubic_spline";
+}
+bool parse_eos(const std::string& text, EosType& type) {
+  if (text == "liquid") type = EosType::liquid;
+  else if (text == "ideal_gas") type = EosType::ideal_gas;
+  else if (text == "isothermal") type = EosType::isothermal;
+  else return false;
+  return true;
+}
+std::string eos_name(EosType type) {
+  switch (type) {
+  case EosType::liquid: return "liquid";
+  case EosType::ideal_gas: return "ideal_gas";
+  case EosType::isothermal: return "isothermal";
+  }
+  return "?";
+}
+
+Vector3 Scene::box_lower() const {
+  Vector3 lower{0, 0, 0};
+  for (int axis = 0; axis < dimension; ++axis) {
+    if (!periodic[axis]) lower[axis] = -(wall_layers + 1) * spacing;
+  }
+  return lower;
+}
+Vector3 Scene::box_upper() const {
+  Vector3 upper{0, 0, 0};
+  for (int axis = 0; axis < dimension; ++axis) {
+    upper[axis] = size[axis] + (periodic[axis] ? 0.0 : (wall_layers + 1) * spacing);
+  }
+  return upper;
+}
+bool Scene::has_walls() const {
+  for (int axis = 0; axis < dimension; ++axis) {
+    if (!periodic[axis]) return wall_layers > 0;
+  }
+  return false;
+}
+double Scene::time_step() const {
+  if (dt > 0) return dt;
+  double c = eos.sound_speed;
+  if (eos.type == EosType::ideal_gas) c = std::sqrt(eos.gamma * pressure / density);
+  return courant * support_radius() / c;
+}
+
+namespace {
+
+// Applies one "section.key=value" override to the parsed document. The
+// value is read as TOML; if that fails, as a bare string.
+void apply_override(toml::table& document, const std::string& assignment) {
+  const std::string where = "--set " + assignment;
+  auto equals = assignment.find('=');
+  if (equals == std::string::npos || equals == 0) {
+    throw InputError(where + ": expected section.key=value");
+  }
+  std::string path = assignment.substr(0, equals);
+  std::string value_text = assignment.substr(equals + 1);
+  std::vector<std::string> parts;
+  std::stringstream stream(path);
+  for (std::string part; std::getline(stream, part, '.');) parts.push_back(part);
+  if (parts.empty() || std::any_of(parts.begin(), parts.end(), [](auto& p) { return p.empty(); })) {
+    throw InputError(where + ": " + path + ": expected section.key=value");
+  }
+  toml::table* table = &document;
+  for (size_t i = 0; i + 1 < parts.size(); ++i) {
+    toml::node* child = table->get(parts[i]);
+    if (!child) {
+      table->insert(parts[i], toml::table{});
+      child = table->get(parts[i]);
+    }
+    if (!child->is_table()) {
+      throw InputError(where + ": " + path + ": '" + parts[i] + "' is not a section (arrays of tables cannot be set)");
+    }
+    table = child->as_table();
+  }
+  toml::table parsed;
+  try {
+    parsed = toml::parse("value = " + value_text, where);
+  } catch (const toml::parse_error&) {
+    parsed = toml::parse("value = \"\"", where);
+    parsed.insert_or_assign("value", value_text);
+  }
+  toml::node* value = parsed.get("value");
+  table->insert_or_assign(parts.back(), std::move(*value));
+  // insert_or_assign keeps the source of the moved node: "--set ..." line 1.
+}
+
+void check_positive(SectionReader& reader, const std::string& key, double value) {
+  if (!(value > 0)) reader.fail(key, "must be positive (got " + std::to_string(value) + ")");
+}
+
+Scene read_scene(const toml::table& document, const std::string& source) {
+  Scene scene;
+
+  for (auto&& [key, node] : document) {
+    static const std::set<std::string> sections = {"scene", "domain", "particles", "kernel", "material",
+                                                   "gravity", "lattice", "time", "initial", "fluid"};
+    if (!sections.count(std::string(key.str()))) {
+      throw InputError(node_location(node, source) + ": " + std::string(key.str()) + ": unknown section");
+    }
+    if (key.str() != "fluid" && !node.is_table()) {
+      throw InputError(node_location(node, source) + ": " + std::string(key.str()) + ": must be a section [" +
+                       std::string(key.str()) + "]");
+    }
+  }
+  auto section = [&](const char* name) { return SectionReader(document[name].as_table(), name, source); };
+
+  SectionReader about = section("scene");
+  scene.name = about.text("name", "unnamed");
+  scene.description = about.text("description", "");
+  scene.dimension = static_cast<int>(about.integer("dimension", 2));
+  if (scene.dimension != 2 && scene.dimension != 3) about.fail("dimension", "must be 2 or 3");
+  about.reject_unknown_keys();
+  const int dim = scene.dimension;
+
+  SectionReader domain = section("domain");
+  scene.size = domain.vector("size", {1, 1, 1}, dim);
+  for (int axis = 0; axis < dim; ++axis) {
+    if (!(scene.size[axis] > 0)) domain.fail("size", "every extent must be positive");
+  }
+  scene.periodic = domain.flags("periodic", {false, false, false}, dim);
+  long long layers = domain.integer("wall_layers", 3);
+  if (layers < 0 || layers > 20) domain.fail("wall_layers", "must be between 0 and 20");
+  scene.wall_layers = static_cast<int>(layers);
+  domain.reject_unknown_keys();
+
+  SectionReader particles = section("particles");
+  scene.spacing = particles.number("spacing", 0.01);
+  check_positive(particles, "spacing", scene.spacing);
+  particles.reject_unknown_keys();
+
+  SectionReader kernel = section("kernel");
+  std::string kernel_text = kernel.text("type", "wendland_c2");
+  if (!parse_kernel(kernel_text, scene.kernel)) kernel.fail("type", "unknown kernel '" + kernel_text + "' (wendland_c2, cubic_spline)");
+  scene.support_factor = kernel.number("support", 3.0);
+  if (!(scene.support_factor >= 1.0 && scene.support_factor <= 10.0)) kernel.fail("support", "must be between 1 and 10 particle spacings");
+  kernel.reject_unknown_keys();
+
+  SectionReader material = section("material");
+  std::string eos_text = material.text("eos", "liquid");
+  if (!parse_eos(eos_text, scene.eos.type)) material.fail("eos", "unknown equation of state '" + eos_text + "' (liquid, ideal_gas, isothermal)");
+  scene.density = material.number("density", 1000.0);
+  check_positive(material, "density", scene.density);
+  if (scene.eos.type == EosType::ideal_gas) {
+    scene.eos.gamma = material.number("gamma", 1.4);
+    if (!(scene.eos.gamma > 1.0)) material.fail("gamma", "must be greater than 1");
+    scene.pressure = material.number("pressure", 1.0e5);
+    check_positive(material, "pressure", scene.pressure);
+  } else {
+    scene.eos.sound_speed = material.number("sound_speed", 0.0);
+    check_positive(material, "sound_speed", scene.eos.sound_speed);
+  }
+  material.reject_unknown_keys();
+
+  SectionReader gravity = section("gravity");
+  scene.gravity = gravity.vector("acceleration", {0, 0, 0}, dim);
+  gravity.reject_unknown_keys();
+
+  SectionReader lattice = section("lattice");
+  std::string width_text = lattice.text("width", "auto");
+  if (width_text == "auto") {
+    scene.lattice.width_automatic = true;
+  } else if (parse_width(width_text, scene.lattice.width)) {
+    scene.lattice.width_automatic = false;
+  } else {
+    lattice.fail("width", "unknown width '" + width_text + "' (auto, int32, int64, int128, checked128, double)");
+  }
+  scene.lattice.position_resolution = lattice.number("position_resolution", 1e-9);
+  check_positive(lattice, "position_resolution", scene.lattice.position_resolution);
+  scene.lattice.velocity_resolution = lattice.number("velocity_resolution", 1e-9);
+  check_positive(lattice, "velocity_resolution", scene.lattice.velocity_resolution);
+  scene.lattice.max_speed = lattice.number("max_speed", 100.0);
+  check_positive(lattice, "max_speed", scene.lattice.max_speed);
+  long long headroom = lattice.integer("headroom_bits", 8);
+  if (headroom < 0 || headroom > 64) lattice.fail("headroom_bits", "must be between 0 and 64");
+  scene.lattice.headroom_bits = static_cast<int>(headroom);
+  lattice.reject_unknown_keys();
+
+  SectionReader time = section("time");
+  if (time.has("dt")) {
+    scene.dt = time.number("dt", 0.0);
+    check_positive(time, "dt", scene.dt);
+  }
+  scene.courant = time.number("courant", 0.1);
+  if (!(scene.courant > 0 && scene.courant <= 2.0)) time.fail("courant", "must be in (0, 2]");
+  scene.steps = time.integer("steps", 1000);
+  if (scene.steps < 0) time.fail("steps", "must not be negative");
+  time.reject_unknown_keys();
+
+  SectionReader initial = section("initial");
+  std::string velocity_text = initial.text("velocity", "rest");
+  if (velocity_text == "rest") scene.initial_velocity = InitialVelocity::rest;
+  else if (velocity_text == "uniform") scene.initial_velocity = InitialVelocity::uniform;
+  else if (velocity_text == "taylor_green") scene.initial_velocity = InitialVelocity::taylor_green;
+  else initial.fail("velocity", "unknown initial velocity '" + velocity_text + "' (rest, uniform, taylor_green)");
+  scene.uniform_velocity = initial.vector("uniform_velocity", {0, 0, 0}, dim);
+  scene.velocity_amplitude = initial.number("amplitude", 0.0);
+  if (scene.velocity_amplitude < 0) initial.fail("amplitude", "must not be negative");
+  scene.hydrostatic = initial.boolean("hydrostatic", false);
+  if (scene.hydrostatic && scene.eos.type != EosType::liquid) initial.fail("hydrostatic", "only for the liquid equation of state");
+  scene.jitter = initial.number("jitter", 0.0);
+  if (scene.jitter < 0 || scene.jitter >= 0.5) initial.fail("jitter", "must be in [0, 0.5) particle spacings");
+  long long seed = initial.integer("seed", 1);
+  if (seed < 0) initial.fail("seed", "must not be negative");
+  scene.seed = static_cast<unsigned long long>(seed);
+  initial.reject_unknown_keys();
+
+  // [[fluid]] blocks, each inside the domain.
+  const toml::node* fluid_node = document.get("fluid");
+  const toml::array* blocks = fluid_node ? fluid_node->as_array() : nullptr;
+  if (!fluid_node) throw InputError(source + ": fluid: no [[fluid]] block; a scene needs at least one");
+  if (!blocks || !blocks->is_array_of_tables()) {
+    throw InputError(node_location(*fluid_node, source) + ": fluid: must be blocks written [[fluid]]");
+  }
+  for (size_t i = 0; i < blocks->size(); ++i) {
+    SectionReader block(blocks->get(i)->as_table(), "fluid[" + std::to_string(i) + "]", source);
+    FluidBlock fluid;
+    fluid.lower = block.vector("lower", {0, 0, 0}, dim);
+    fluid.upper = block.vector("upper", scene.size, dim);
+    for (int axis = 0; axis < dim; ++axis) {
+      if (!(fluid.upper[axis] > fluid.lower[axis])) block.fail("upper", "must exceed lower on every axis");
+      if (fluid.lower[axis] < 0) block.fail("lower", "lies outside the domain [0, size]");
+      if (fluid.upper[axis] > scene.size[axis] * (1 + 1e-12)) {
+        block.fail("upper", "lies outside the domain: the box (domain.size) is smaller than its fluid");
+      }
+      if (fluid.upper[axis] - fluid.lower[axis] < scene.spacing) block.fail("upper", "block thinner than one particle spacing");
+    }
+    block.reject_unknown_keys();
+    scene.fluid.push_back(fluid);
+  }
+
+  for (int axis = 0; axis < dim; ++axis) {
+    if (scene.periodic[axis] && scene.size[axis] < 3.0 * scene.support_radius()) {
+      domain.fail("size", "a periodic extent must be at least 3 kernel supports (" +
+                              std::to_string(3.0 * scene.support_radius()) + " m)");
+    }
+  }
+  if (scene.lattice.position_resolution > 0.01 * scene.spacing) {
+    lattice.fail("position_resolution", "must be finer than 1% of the particle spacing");
+  }
+  return scene;
+}
+
+} // namespace
+
+Scene parse_scene_text(const std::string& text, const std::string& source_name,
+                       const std::vector<std::string>& overrides) {
+  toml::table document;
+  try {
+    document = toml::parse(text, source_name);
+  } catch (const toml::parse_error& error) {
+    throw InputError(source_name + ":" + std::to_string(error.source().begin.line) + ": " +
+                     std::string(error.description()));
+  }
+  for (const auto& assignment : overrides) apply_override(document, assignment);
+  Scene scene = read_scene(document, source_name);
+  scene.source_path = source_name;
+  scene.source_text = text;
+  scene.overrides = overrides;
+  return scene;
+}
+
+Scene parse_scene_file(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw InputError(path + ": cannot open the scene file");
+  std::stringstream buffer;
+  buffer << file.rdbuf();
+  return parse_scene_text(buffer.str(), path, overrides);
+}
+
+} // namespace revsph
