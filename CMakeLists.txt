@@ -12,7 +12,7 @@ set(CMAKE_CXX_EXTENSIONS ON) # native __int128 in <type_traits> and <limits>
 # Deterministic floating point is part of the product (DESIGN.md invariant 6):
 # no contraction into FMA, never -ffast-math.
 add_compile_options(-ffp-contract=off -fno-fast-math -Wall -Wextra)
-set(CMAKE_CXX_FLAGS_RELEASE "-O2")
+set(CMAKE_CXX_FLAGS_RELEASE "-O3")
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)

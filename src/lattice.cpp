@@ -52,7 +52,9 @@ LatticeChoice choose_lattice(const LatticeRequest& request, double extent, doubl
   choice.quanta.position_exponent = floor_log2(request.position_resolution);
   // dp resolves velocity_resolution for the lightest particle.
   choice.quanta.momentum_exponent = floor_log2(min_mass * request.velocity_resolution);
-  choice.bits_extent = signed_bits(extent / choice.quanta.position());
+  // Twice the extent: a periodic image of a coordinate lies up to one extent
+  // beyond the box.
+  choice.bits_extent = signed_bits(2.0 * extent / choice.quanta.position());
   choice.bits_momentum = signed_bits(max_mass * request.max_speed / choice.quanta.momentum());
   choice.bits_needed = std::max(choice.bits_extent, choice.bits_momentum) + request.headroom_bits;
 

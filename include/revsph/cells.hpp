@@ -19,8 +19,18 @@ struct CellGrid {
   std::array<int128, Dim> extent{};        // box extent per axis, lattice units
   std::array<bool, Dim> periodic{};
   std::vector<std::uint32_t> start;        // first sorted slot of each cell, size cells + 1
-  std::vector<std::int32_t> neighbours;    // 3^Dim neighbour cells per cell, -1 where outside
   static constexpr int stencil = Dim == 2 ? 9 : 27;
+  // The neighbour cells of a cell as runs of consecutive cells, each with
+  // the periodic shift (multiples of the extent, lattice units) that turns
+  // q_b into its image nearest the cell. Runs along axis 0 are merged, so a
+  // 2D interior cell has 3 runs of 3 cells.
+  struct Run {
+    std::int32_t first_cell = 0;
+    std::int32_t end_cell = 0; // one past the last
+    std::array<std::int8_t, Dim> wrap{}; // -1, 0, +1 extents added to q_b
+  };
+  std::vector<Run> runs;                 // stencil slots per cell
+  std::vector<std::uint8_t> run_count;   // runs used per cell
 
   std::int64_t cells() const {
     std::int64_t total = 1;
@@ -42,7 +52,8 @@ struct CellGrid {
     }
     const std::int64_t total = cells();
     start.assign(total + 1, 0);
-    neighbours.assign(total * stencil, -1);
+    runs.assign(total * stencil, Run{});
+    run_count.assign(total, 0);
     for (std::int64_t cell = 0; cell < total; ++cell) {
       std::array<std::int64_t, Dim> index{};
       std::int64_t rest = cell;
@@ -54,19 +65,34 @@ struct CellGrid {
         int code = k;
         std::int64_t linear = 0, stride = 1;
         bool inside = true;
+        Run run;
         for (int axis = 0; axis < Dim; ++axis) {
           std::int64_t j = index[axis] + (code % 3) - 1;
           code /= 3;
+          // The image of cell j seen from this cell: q_b + wrap * extent.
           if (j < 0 || j >= count[axis]) {
-            if (periodic[axis] && count[axis] >= 3) j = (j + count[axis]) % count[axis];
-            else inside = false;
+            if (periodic[axis] && count[axis] >= 3) {
+              run.wrap[axis] = j < 0 ? -1 : 1;
+              j = (j + count[axis]) % count[axis];
+            } else {
+              inside = false;
+            }
           }
           linear += j * stride;
           stride *= count[axis];
         }
         // With fewer than 3 cells on a periodic axis the stencil would repeat a
         // cell; such boxes are refused by the scene check (>= 3 supports).
-        neighbours[cell * stencil + k] = inside ? static_cast<std::int32_t>(linear) : -1;
+        if (!inside) continue;
+        run.first_cell = static_cast<std::int32_t>(linear);
+        run.end_cell = run.first_cell + 1;
+        Run* runs_of_cell = &runs[cell * stencil];
+        std::uint8_t& used = run_count[cell];
+        if (used > 0 && runs_of_cell[used - 1].end_cell == run.first_cell && runs_of_cell[used - 1].wrap == run.wrap) {
+          runs_of_cell[used - 1].end_cell++;
+        } else {
+          runs_of_cell[used++] = run;
+        }
       }
     }
   }

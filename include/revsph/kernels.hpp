@@ -33,11 +33,16 @@ struct WendlandC2 {
       norm_gradient = -210.0 / (math::pi * R * R * R * R * R);
     }
   }
-  KernelValue operator()(double r) const {
+  KernelValue operator()(double r) const { return {value(r), gradient_over_r(r)}; }
+  double value(double r) const {
     const double q = r / support;
     const double s = 1.0 - q;
-    const double s3 = s * s * s;
-    return {norm_value * s3 * s * (1.0 + 4.0 * q), norm_gradient * s3};
+    const double s2 = s * s;
+    return norm_value * (s2 * s2) * (1.0 + 4.0 * q);
+  }
+  double gradient_over_r(double r) const {
+    const double s = 1.0 - r / support;
+    return norm_gradient * (s * s * s);
   }
 };
 
@@ -54,6 +59,8 @@ struct CubicSpline {
       sigma = 1.0 / (math::pi * h * h * h);
     }
   }
+  double value(double r) const { return (*this)(r).value; }
+  double gradient_over_r(double r) const { return (*this)(r).gradient_over_r; }
   KernelValue operator()(double r) const {
     const double q = r / h;
     if (q < 1.0) {

@@ -24,6 +24,20 @@ bool parse_width(const std::string& text, Width& width);
 // round(-y) == -round(y) exactly, which momentum-flip reversal needs.
 inline double round_odd(double y) { return std::round(y); }
 
+// The same rounding straight into a native integer, for |y| < 2^(bits-1):
+// truncate (odd), then step away from zero when the exact remainder y - t
+// is at least one half (odd too). Avoids a libm call in the pair loop.
+template <class T>
+inline T round_odd_to(double y) {
+  if (std::fabs(y) < 4.0e18) {
+    std::int64_t t = static_cast<std::int64_t>(y);
+    const double remainder = y - static_cast<double>(t); // exact
+    t += (remainder >= 0.5) - (remainder <= -0.5);
+    return static_cast<T>(t);
+  }
+  return static_cast<T>(std::round(y));
+}
+
 // Per-type lattice arithmetic. Every conversion and addition reports overflow
 // instead of wrapping (DESIGN.md invariant 5).
 template <class T>
@@ -33,12 +47,11 @@ template <class T>
 struct NativeIntegerTraits {
   static constexpr bool is_lattice = true;
   static constexpr int bits = sizeof(T) * 8;
-  // Largest magnitude a double may have and still convert into T.
-  static double limit() { return std::ldexp(1.0, bits - 1); }
+  // 2^(bits-1): the largest magnitude a double may have and still convert.
+  static constexpr double limit = bits == 32 ? 2147483648.0 : bits == 64 ? 9223372036854775808.0 : 1.7014118346046923e38;
   static bool from_real(double y, T& out) {
-    double r = round_odd(y);
-    if (!(std::fabs(r) < limit())) return false; // also rejects NaN
-    out = static_cast<T>(r);
+    if (!(std::fabs(y) < limit)) return false; // also rejects NaN
+    out = round_odd_to<T>(y);
     return true;
   }
   static double to_double(T value) { return static_cast<double>(value); }

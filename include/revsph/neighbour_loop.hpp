@@ -1,7 +1,7 @@
 // The one neighbour loop. A physics term is a small body called for each
 // neighbour b of particle a with the separation x_a - x_b in metres, taken
-// as an integer difference (periodic wrap in integers) and only then
-// converted to double: forces are exactly translation invariant, and the
+// as an integer difference (periodic image from the cell stencil, in
+// integers) and only then converted to double: forces are exactly translation invariant, and the
 // separation seen from b is the exact negative of the one seen from a.
 #pragma once
 
@@ -34,19 +34,23 @@ template <int Dim, class Number, class Body>
 inline void for_each_neighbour(const ParticleSet<Dim, Number>& particles, const CellGrid<Dim>& grid,
                                const Geometry<Dim, Number>& geometry, std::size_t a, std::int64_t cell,
                                Body&& body) {
-  const std::int32_t* stencil = grid.neighbours.data() + cell * CellGrid<Dim>::stencil;
-  std::array<Number, Dim> qa;
-  for (int axis = 0; axis < Dim; ++axis) qa[axis] = particles.position[axis][a];
-  for (int k = 0; k < CellGrid<Dim>::stencil; ++k) {
-    const std::int32_t neighbour_cell = stencil[k];
-    if (neighbour_cell < 0) continue;
-    const std::uint32_t end = grid.start[neighbour_cell + 1];
-    for (std::uint32_t b = grid.start[neighbour_cell]; b < end; ++b) {
+  const auto* runs = grid.runs.data() + cell * CellGrid<Dim>::stencil;
+  const int run_count = grid.run_count[cell];
+  for (int k = 0; k < run_count; ++k) {
+    // q_a minus the periodic shift of this run: separations are then plain
+    // differences, exactly antisymmetric between a and b.
+    std::array<Number, Dim> qa;
+    for (int axis = 0; axis < Dim; ++axis) {
+      qa[axis] = particles.position[axis][a];
+      if (runs[k].wrap[axis] > 0) qa[axis] -= geometry.extent[axis];
+      else if (runs[k].wrap[axis] < 0) qa[axis] += geometry.extent[axis];
+    }
+    const std::uint32_t end = grid.start[runs[k].end_cell];
+    for (std::uint32_t b = grid.start[runs[k].first_cell]; b < end; ++b) {
       std::array<double, Dim> dx;
       double r2 = 0.0;
       for (int axis = 0; axis < Dim; ++axis) {
-        Number d = geometry.separation(qa[axis], particles.position[axis][b], axis);
-        dx[axis] = NumberTraits<Number>::to_double(d) * geometry.position_quantum;
+        dx[axis] = NumberTraits<Number>::to_double(qa[axis] - particles.position[axis][b]) * geometry.position_quantum;
         r2 += dx[axis] * dx[axis];
       }
       if (r2 < geometry.support_squared) body(b, dx, r2);

@@ -21,7 +21,7 @@ struct DensitySummation {
   template <std::size_t Dim>
   void operator()(std::uint32_t b, const std::array<double, Dim>&, double r2) {
     const double r = std::sqrt(r2);
-    sum += static_cast<std::int64_t>(round_odd(mass[b] * kernel(r).value * inverse_quantum));
+    sum += round_odd_to<std::int64_t>(mass[b] * kernel.value(r) * inverse_quantum);
   }
 };
 

@@ -27,7 +27,7 @@ struct PressureImpulse {
 
   void operator()(std::uint32_t b, const std::array<double, Dim>& dx, double r2) {
     const double r = std::sqrt(r2);
-    const double scalar = (mass_a * mass[b]) * (factor_a + pressure_factor[b]) * kernel(r).gradient_over_r * impulse_scale;
+    const double scalar = (mass_a * mass[b]) * (factor_a + pressure_factor[b]) * kernel.gradient_over_r(r) * impulse_scale;
     if (!std::isfinite(scalar)) {
       finite = false;
       return;
