@@ -102,7 +102,11 @@ void apply_override(toml::table& document, const std::string& assignment) {
 }
 
 void check_positive(SectionReader& reader, const std::string& key, double value) {
-  if (!(value > 0)) reader.fail(key, "must be positive (got " + std::to_string(value) + ")");
+  if (!(value > 0)) {
+    std::ostringstream text;
+    text << "must be positive (got " << value << ")";
+    reader.fail(key, text.str());
+  }
 }
 
 Scene read_scene(const toml::table& document, const std::string& source) {
@@ -208,7 +212,8 @@ Scene read_scene(const toml::table& document, const std::string& source) {
   if (velocity_text == "rest") scene.initial_velocity = InitialVelocity::rest;
   else if (velocity_text == "uniform") scene.initial_velocity = InitialVelocity::uniform;
   else if (velocity_text == "taylor_green") scene.initial_velocity = InitialVelocity::taylor_green;
-  else initial.fail("velocity", "unknown initial velocity '" + velocity_text + "' (rest, uniform, taylor_green)");
+  else if (velocity_text == "random") scene.initial_velocity = InitialVelocity::random;
+  else initial.fail("velocity", "unknown initial velocity '" + velocity_text + "' (rest, uniform, taylor_green, random)");
   scene.uniform_velocity = initial.vector("uniform_velocity", {0, 0, 0}, dim);
   scene.velocity_amplitude = initial.number("amplitude", 0.0);
   if (scene.velocity_amplitude < 0) initial.fail("amplitude", "must not be negative");

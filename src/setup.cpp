@@ -107,6 +107,9 @@ InitialParticles generate_particles(const Scene& scene) {
     Vector3 v{0, 0, 0};
     if (is_fluid) {
       if (scene.initial_velocity == InitialVelocity::uniform) v = scene.uniform_velocity;
+      if (scene.initial_velocity == InitialVelocity::random) {
+        for (int axis = 0; axis < dim; ++axis) v[axis] = scene.velocity_amplitude * unit(random);
+      }
       if (scene.initial_velocity == InitialVelocity::taylor_green) {
         const double kx = 2.0 * math::pi / scene.size[0];
         const double ky = 2.0 * math::pi / scene.size[1];

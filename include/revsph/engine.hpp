@@ -53,6 +53,8 @@ public:
   virtual std::vector<std::string> total_momentum() const = 0; // per axis, exact
   virtual EnergyReport energy() = 0;
   virtual double max_speed() const = 0; // m/s, fluid particles
+  // Bounding box of the fluid particles, m, in box coordinates.
+  virtual std::pair<Vector3, Vector3> fluid_bounds() const = 0;
   virtual void save_reference() = 0;
   virtual CompareReport compare_to_reference() const = 0;
   virtual const EngineInfo& info() const = 0;

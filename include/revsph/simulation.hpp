@@ -33,6 +33,7 @@ public:
   std::vector<std::string> total_momentum() const override;
   EnergyReport energy() override;
   double max_speed() const override;
+  std::pair<Vector3, Vector3> fluid_bounds() const override;
   void save_reference() override;
   CompareReport compare_to_reference() const override;
   const EngineInfo& info() const override { return info_; }
@@ -251,7 +252,7 @@ void Simulation<Dim, Number>::compute_impulses() {
       // Gravity: a constant impulse per particle, m g dt/2 rounded once.
       for (int axis = 0; axis < Dim; ++axis) {
         if (gravity_[axis] == 0.0) continue;
-        Number impulse;
+        Number impulse{};
         term.fits &= Traits::from_real(particles_.mass[a] * gravity_[axis] * impulse_scale_, impulse);
         term.fits &= Traits::add(term.sum[axis], impulse, term.sum[axis]);
       }
@@ -295,7 +296,7 @@ void Simulation<Dim, Number>::drift() {
     if (particles_.kind[a] != Kind::fluid) continue;
     const double scale = drift_scale_ / particles_.mass[a];
     for (int axis = 0; axis < Dim; ++axis) {
-      Number displacement;
+      Number displacement{};
       Number& q = particles_.position[axis][a];
       if (!Traits::from_real(Traits::to_double(particles_.momentum[axis][a]) * scale, displacement) ||
           !Traits::add(q, displacement, q)) {
@@ -476,6 +477,22 @@ double Simulation<Dim, Number>::max_speed() const {
     largest = std::max(largest, std::sqrt(p2) / particles_.mass[a]);
   }
   return largest;
+}
+
+template <int Dim, class Number>
+std::pair<Vector3, Vector3> Simulation<Dim, Number>::fluid_bounds() const {
+  Vector3 lower{0, 0, 0}, upper{0, 0, 0};
+  bool first = true;
+  for (std::size_t a = 0; a < particles_.size(); ++a) {
+    if (particles_.kind[a] != Kind::fluid) continue;
+    for (int axis = 0; axis < Dim; ++axis) {
+      const double x = box_lower_[axis] + Traits::to_double(particles_.position[axis][a]) * position_quantum_;
+      lower[axis] = first ? x : std::min(lower[axis], x);
+      upper[axis] = first ? x : std::max(upper[axis], x);
+    }
+    first = false;
+  }
+  return {lower, upper};
 }
 
 template <int Dim, class Number>

@@ -34,9 +34,16 @@ int main(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& help) {
+    return app.exit(help);
+  } catch (const CLI::CallForAllHelp& help) {
+    return app.exit(help);
+  } catch (const CLI::CallForVersion& version) {
+    return app.exit(version);
   } catch (const CLI::ParseError& error) {
-    int code = app.exit(error);
-    return code == 0 ? 0 : 2;
+    // One line, like every other input error; exit code 2.
+    std::cerr << "revsph: error: command line: " << error.what() << " (see revsph --help)\n";
+    return 2;
   }
   if (*run_command) return command_run(common, run);
   if (*roundtrip_command) return command_roundtrip(common, run);

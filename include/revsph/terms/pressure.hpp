@@ -33,7 +33,7 @@ struct PressureImpulse {
       return;
     }
     for (int axis = 0; axis < Dim; ++axis) {
-      Number impulse;
+      Number impulse{};
       fits &= NumberTraits<Number>::from_real(-scalar * dx[axis], impulse);
       fits &= NumberTraits<Number>::add(sum[axis], impulse, sum[axis]);
     }
