@@ -43,13 +43,19 @@ add_library(revsph_core
   src/engine_2d.cpp
   src/engine_3d.cpp
   src/json.cpp
+  src/io/snapshot.cpp
+  src/io/picture.cpp
+  src/io/output.cpp
   ${CMAKE_BINARY_DIR}/generated/default_scene.cpp)
 target_include_directories(revsph_core PUBLIC include)
 target_compile_definitions(revsph_core PUBLIC
   REVSPH_VERSION="${PROJECT_VERSION}" REVSPH_GIT_COMMIT="${REVSPH_GIT_COMMIT}")
-target_link_libraries(revsph_core PUBLIC Eigen3::Eigen Boost::boost tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX)
+find_package(ZLIB REQUIRED)
+target_include_directories(revsph_core PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(revsph_core PUBLIC Eigen3::Eigen Boost::boost tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX
+                      ${HDF5_C_LIBRARIES} ZLIB::ZLIB)
 
-add_executable(revsph src/cli/main.cpp src/cli/commands.cpp)
+add_executable(revsph src/cli/main.cpp src/cli/commands.cpp src/cli/session.cpp src/cli/progress.cpp)
 target_link_libraries(revsph PRIVATE revsph_core CLI11::CLI11)
 
 include(CTest)

@@ -114,7 +114,7 @@ Scene read_scene(const toml::table& document, const std::string& source) {
 
   for (auto&& [key, node] : document) {
     static const std::set<std::string> sections = {"scene", "domain", "particles", "kernel", "material",
-                                                   "gravity", "lattice", "time", "initial", "fluid"};
+                                                   "gravity", "lattice", "time", "initial", "fluid", "output"};
     if (!sections.count(std::string(key.str()))) {
       throw InputError(node_location(node, source) + ": " + std::string(key.str()) + ": unknown section");
     }
@@ -225,6 +225,19 @@ Scene read_scene(const toml::table& document, const std::string& source) {
   if (seed < 0) initial.fail("seed", "must not be negative");
   scene.seed = static_cast<unsigned long long>(seed);
   initial.reject_unknown_keys();
+
+  SectionReader output = section("output");
+  scene.output_enabled = output.boolean("enabled", true);
+  scene.output_directory = output.text("directory", "");
+  scene.output_every_steps = output.integer("every_steps", 0);
+  if (scene.output_every_steps < 0) output.fail("every_steps", "must not be negative");
+  scene.output_every_time = output.number("every_time", 0.0);
+  if (scene.output_every_time < 0) output.fail("every_time", "must not be negative");
+  scene.picture_field = output.text("picture", "speed");
+  if (scene.picture_field != "speed" && scene.picture_field != "rho" && scene.picture_field != "P" && scene.picture_field != "kind") {
+    output.fail("picture", "unknown field '" + scene.picture_field + "' (speed, rho, P, kind)");
+  }
+  output.reject_unknown_keys();
 
   // [[fluid]] blocks, each inside the domain.
   const toml::node* fluid_node = document.get("fluid");

@@ -39,6 +39,32 @@ struct EngineInfo {
   std::vector<std::string> irreversible_terms; // empty when bit-reversible
 };
 
+// The whole state of a run, in particle-id order, as snapshots hold it.
+// Lattice values are widened to 128 bits; the float reference keeps its
+// doubles (positions and momenta in state units, i.e. SI).
+struct StateRecord {
+  int dimension = 2;
+  Width width = Width::int64;
+  Quanta quanta;
+  long long steps = 0;        // steps done since the start of the run, either direction
+  long long signed_steps = 0; // forward minus backward steps: time = signed_steps * dt
+  int direction = 1;          // -1 after an odd number of momentum flips
+  std::vector<std::int64_t> id;
+  std::vector<std::uint8_t> kind; // 0 fluid, 1 wall
+  std::vector<double> mass;       // kg (per metre of depth in 2D)
+  std::vector<double> constant;   // rho0_a (liquid) or K_a (gas)
+  std::array<std::vector<int128>, 3> position; // lattice units, offset from the box's lower corner
+  std::array<std::vector<int128>, 3> momentum; // lattice units
+  std::array<std::vector<double>, 3> position_real; // float reference only
+  std::array<std::vector<double>, 3> momentum_real; // float reference only
+  // Derived, for viewing: positions (m), velocities (m/s), density, pressure.
+  std::array<std::vector<double>, 3> x;
+  std::array<std::vector<double>, 3> v;
+  std::vector<double> density;  // kg/m^3
+  std::vector<double> pressure; // Pa
+  std::size_t size() const { return id.size(); }
+};
+
 // Called every few steps with the number of steps done in the current call.
 using ProgressCallback = std::function<void(long long steps_done)>;
 
@@ -60,6 +86,15 @@ public:
   virtual const EngineInfo& info() const = 0;
   virtual long long steps_done() const = 0;
   virtual double time() const = 0; // s, signed: reversed steps count back
+  virtual int direction() const = 0;
+  virtual StateRecord export_state() = 0;
+  // Replaces the state with a record of the same scene (same particles,
+  // width and quanta); throws InputError naming what does not match.
+  virtual void import_state(const StateRecord& record) = 0;
+  // Asks the stepper to stop after the current step (from a signal handler:
+  // only sets a flag). advance() then returns early; steps_done() says where.
+  virtual void request_stop() = 0;
+  virtual bool stop_requested() const = 0;
 };
 
 // Builds particles and lattice from the scene. Throws InputError when the

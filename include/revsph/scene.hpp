@@ -75,6 +75,13 @@ struct Scene {
 
   std::vector<FluidBlock> fluid;
 
+  // [output]
+  bool output_enabled = true;
+  std::string output_directory;     // "" : revsph-output/<name>
+  long long output_every_steps = 0; // 0: from every_time, or a tenth of the run
+  double output_every_time = 0.0;   // s
+  std::string picture_field = "speed";
+
   double support_radius() const { return support_factor * spacing; }
   // The computational box: size plus the wall layers and one spacing of
   // margin on every non-periodic axis.

@@ -11,10 +11,12 @@
 #include "revsph/neighbour_loop.hpp"
 #include "revsph/particles.hpp"
 #include "revsph/setup.hpp"
+#include "revsph/state_hash.hpp"
 #include "revsph/terms/density.hpp"
 #include "revsph/terms/pressure.hpp"
 
 #include <boost/multiprecision/cpp_int.hpp>
+#include <csignal>
 #include <cstring>
 #include <sstream>
 
@@ -39,6 +41,11 @@ public:
   const EngineInfo& info() const override { return info_; }
   long long steps_done() const override { return steps_; }
   double time() const override { return static_cast<double>(signed_steps_) * dt_; }
+  int direction() const override { return direction_; }
+  StateRecord export_state() override;
+  void import_state(const StateRecord& record) override;
+  void request_stop() override { stop_ = 1; }
+  bool stop_requested() const override { return stop_ != 0; }
 
 private:
   void step();
@@ -47,6 +54,14 @@ private:
   void compute_pressure();
   void compute_impulses();
   void compute_forces(); // sort, density, pressure, impulses at the current q
+  // Walls push but never pull: a wall particle's liquid pressure is floored
+  // at zero (and its internal energy with it), so fluid does not stick to
+  // walls. Still a function of positions only.
+  double pressure_of(std::size_t a, double rho) const {
+    const double pressure = eos_.pressure(rho, particles_.constant[a]);
+    const bool floored = particles_.kind[a] == Kind::wall && eos_.type == EosType::liquid && pressure < 0;
+    return floored ? 0.0 : pressure;
+  }
   template <class Body>
   void with_kernel(Body&& body) const;
   void kick();
@@ -84,6 +99,7 @@ private:
   long long steps_ = 0;
   long long signed_steps_ = 0;
   int direction_ = 1;
+  volatile std::sig_atomic_t stop_ = 0;
 
   std::array<std::vector<Number>, Dim> reference_position_;
   std::array<std::vector<Number>, Dim> reference_momentum_;
@@ -231,7 +247,7 @@ void Simulation<Dim, Number>::compute_pressure() {
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < count; ++a) {
     const double rho = static_cast<double>(density_count_[a]) * density_quantum_;
-    const double pressure = eos_.pressure(rho, particles_.constant[a]);
+    const double pressure = pressure_of(a, rho);
     pressure_factor_[a] = pressure / (rho * rho);
     if (!std::isfinite(pressure_factor_[a]) || !(rho > 0)) failure_.record(particles_.id[a], "non-finite pressure (density not positive?)");
   }
@@ -357,6 +373,7 @@ void Simulation<Dim, Number>::advance(long long steps, const ProgressCallback& p
     ++steps_;
     signed_steps_ += direction_;
     if (progress && ((done + 1) % report_every == 0 || done + 1 == steps)) progress(done + 1);
+    if (stop_) return;
   }
 }
 
@@ -383,29 +400,16 @@ std::vector<std::uint32_t> Simulation<Dim, Number>::slots_by_id() const {
 
 template <int Dim, class Number>
 std::uint64_t Simulation<Dim, Number>::state_hash() const {
-  // FNV-1a over (q, p) of every particle in id order; integers as 128-bit
-  // two's complement so equal states hash equal whatever the width.
-  std::uint64_t hash = 1469598103934665603ull;
-  auto mix = [&](const void* data, std::size_t bytes) {
-    const auto* byte = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < bytes; ++i) {
-      hash ^= byte[i];
-      hash *= 1099511628211ull;
-    }
-  };
+  StateHash hash;
   for (std::uint32_t a : slots_by_id()) {
     for (int axis = 0; axis < Dim; ++axis) {
       for (const Number* value : {&particles_.position[axis][a], &particles_.momentum[axis][a]}) {
-        if constexpr (Traits::is_lattice) {
-          int128 wide = Traits::widen(*value);
-          mix(&wide, sizeof wide);
-        } else {
-          mix(value, sizeof(double));
-        }
+        if constexpr (Traits::is_lattice) hash.mix(Traits::widen(*value));
+        else hash.mix(*value);
       }
     }
   }
-  return hash;
+  return hash.value();
 }
 
 template <int Dim, class Number>
@@ -446,7 +450,8 @@ EnergyReport Simulation<Dim, Number>::energy() {
   for (std::size_t a = 0; a < particles_.size(); ++a) {
     const double mass = particles_.mass[a];
     const double rho = static_cast<double>(density_count_[a]) * density_quantum_;
-    const double internal = mass * eos_.internal_energy(rho, particles_.constant[a]);
+    double internal = mass * eos_.internal_energy(rho, particles_.constant[a]);
+    if (particles_.kind[a] == Kind::wall && eos_.type == EosType::liquid && rho < particles_.constant[a]) internal = 0;
     if (particles_.kind[a] == Kind::wall) {
       report.wall += internal;
       continue;
@@ -493,6 +498,102 @@ std::pair<Vector3, Vector3> Simulation<Dim, Number>::fluid_bounds() const {
     first = false;
   }
   return {lower, upper};
+}
+
+template <int Dim, class Number>
+StateRecord Simulation<Dim, Number>::export_state() {
+  if (!forces_valid_) compute_forces();
+  StateRecord record;
+  record.dimension = Dim;
+  record.width = info_.lattice.width;
+  record.quanta = info_.lattice.quanta;
+  record.steps = steps_;
+  record.signed_steps = signed_steps_;
+  record.direction = direction_;
+  const auto slot = slots_by_id();
+  const std::size_t count = slot.size();
+  record.id.resize(count);
+  record.kind.resize(count);
+  record.mass.resize(count);
+  record.constant.resize(count);
+  record.density.resize(count);
+  record.pressure.resize(count);
+  for (int axis = 0; axis < Dim; ++axis) {
+    record.x[axis].resize(count);
+    record.v[axis].resize(count);
+    if constexpr (Traits::is_lattice) {
+      record.position[axis].resize(count);
+      record.momentum[axis].resize(count);
+    } else {
+      record.position_real[axis].resize(count);
+      record.momentum_real[axis].resize(count);
+    }
+  }
+  for (std::size_t id = 0; id < count; ++id) {
+    const std::uint32_t a = slot[id];
+    record.id[id] = particles_.id[a];
+    record.kind[id] = static_cast<std::uint8_t>(particles_.kind[a]);
+    record.mass[id] = particles_.mass[a];
+    record.constant[id] = particles_.constant[a];
+    const double rho = static_cast<double>(density_count_[a]) * density_quantum_;
+    record.density[id] = rho;
+    record.pressure[id] = pressure_of(a, rho);
+    for (int axis = 0; axis < Dim; ++axis) {
+      const Number& q = particles_.position[axis][a];
+      const Number& p = particles_.momentum[axis][a];
+      record.x[axis][id] = box_lower_[axis] + Traits::to_double(q) * position_quantum_;
+      record.v[axis][id] = Traits::to_double(p) * momentum_quantum_ / particles_.mass[a];
+      if constexpr (Traits::is_lattice) {
+        record.position[axis][id] = Traits::widen(q);
+        record.momentum[axis][id] = Traits::widen(p);
+      } else {
+        record.position_real[axis][id] = q;
+        record.momentum_real[axis][id] = p;
+      }
+    }
+  }
+  return record;
+}
+
+template <int Dim, class Number>
+void Simulation<Dim, Number>::import_state(const StateRecord& record) {
+  const std::string where = "restart";
+  if (record.dimension != Dim) throw InputError(where + ": dimension " + std::to_string(record.dimension) + " does not match the scene's " + std::to_string(Dim));
+  if (record.width != info_.lattice.width) throw InputError(where + ": lattice width " + width_name(record.width) + " does not match the scene's " + width_name(info_.lattice.width));
+  if (record.quanta.position_exponent != info_.lattice.quanta.position_exponent ||
+      record.quanta.momentum_exponent != info_.lattice.quanta.momentum_exponent) {
+    throw InputError(where + ": lattice quanta differ from the scene's");
+  }
+  const std::size_t count = particles_.size();
+  if (record.size() != count) throw InputError(where + ": " + std::to_string(record.size()) + " particles, the scene has " + std::to_string(count));
+  for (std::size_t id = 0; id < count; ++id) {
+    if (record.id[id] != static_cast<std::int64_t>(id) || record.kind[id] > 1) throw InputError(where + ": particle ids or kinds are not those of the scene");
+  }
+  for (std::size_t a = 0; a < count; ++a) {
+    particles_.id[a] = static_cast<std::int64_t>(a);
+    particles_.kind[a] = static_cast<Kind>(record.kind[a]);
+    particles_.mass[a] = record.mass[a];
+    particles_.constant[a] = record.constant[a];
+    for (int axis = 0; axis < Dim; ++axis) {
+      if constexpr (Traits::is_lattice) {
+        const int128 q = record.position[axis][a];
+        const int128 p = record.momentum[axis][a];
+        if (q < 0 || q >= Traits::widen(geometry_.extent[axis])) throw InputError(where + ": particle " + std::to_string(a) + " lies outside the box");
+        const double limit = std::ldexp(1.0, Traits::bits - 1);
+        if (static_cast<double>(p) >= limit || static_cast<double>(p) <= -limit) throw InputError(where + ": momentum of particle " + std::to_string(a) + " does not fit the lattice");
+        particles_.position[axis][a] = static_cast<Number>(q);
+        particles_.momentum[axis][a] = static_cast<Number>(p);
+      } else {
+        particles_.position[axis][a] = record.position_real[axis][a];
+        particles_.momentum[axis][a] = record.momentum_real[axis][a];
+      }
+    }
+  }
+  steps_ = record.steps;
+  signed_steps_ = record.signed_steps;
+  direction_ = record.direction;
+  forces_valid_ = false;
+  compute_forces();
 }
 
 template <int Dim, class Number>

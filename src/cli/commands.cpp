@@ -1,17 +1,17 @@
 #include "commands.hpp"
 
-#include "revsph/engine.hpp"
+#include "progress.hpp"
 #include "revsph/failure.hpp"
+#include "revsph/io/snapshot.hpp"
 #include "revsph/json.hpp"
-#include "revsph/scene.hpp"
+#include "session.hpp"
 
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
-#include <iostream>
+#include <map>
 #include <omp.h>
-#include <sstream>
-#include <unistd.h>
 
 namespace revsph::cli {
 
@@ -21,61 +21,31 @@ constexpr int exit_not_exact = 1;
 constexpr int exit_bad_input = 2;
 constexpr int exit_run_failed = 3;
 
-Scene load_scene(const CommonOptions& common) {
-  if (common.case_path.empty()) return parse_scene_text(default_scene_text(), "<embedded dam_break_coarse>", common.overrides);
-  return parse_scene_file(common.case_path, common.overrides);
-}
-
-std::string hex(std::uint64_t value) {
-  char buffer[20];
-  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(value));
-  return buffer;
-}
-
 std::string join(const std::vector<std::string>& values) {
   std::string out;
   for (std::size_t i = 0; i < values.size(); ++i) out += (i ? " " : "") + values[i];
   return out;
 }
 
-int threads_in_use(const CommonOptions& common) {
-  if (common.threads > 0) omp_set_num_threads(common.threads);
-  return omp_get_max_threads();
-}
-
-// Prints a plain progress line about every 10% of a long call to stderr.
-ProgressCallback progress_printer(const std::string& label, long long total, const Engine& engine) {
-  auto started = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
-  auto next = std::make_shared<long long>(total / 10);
-  const double particles = static_cast<double>(engine.info().fluid_particles + engine.info().wall_particles);
-  return [=, &engine](long long done) {
-    if (total < 200 || done < *next || done == total) return;
-    *next += total / 10;
-    double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - *started).count();
-    double rate = particles * static_cast<double>(done) / std::max(seconds, 1e-9);
-    double eta = seconds / static_cast<double>(done) * static_cast<double>(total - done);
-    std::fprintf(stderr, "  %s: step %lld/%lld, t = %.6g s, %.3g particle-steps/s, ETA %.0f s\n", label.c_str(), done,
-                 total, engine.time(), rate, eta);
-  };
-}
-
-void describe(const Scene& scene, const Engine& engine, int threads) {
-  const EngineInfo& info = engine.info();
+void describe(const Session& session) {
+  const Scene& scene = session.scene;
+  const EngineInfo& info = session.engine->info();
   std::printf("case %s (%s), %dD, %lld fluid + %lld wall particles, %d threads\n", scene.name.c_str(),
               scene.source_path.c_str(), scene.dimension, static_cast<long long>(info.fluid_particles),
-              static_cast<long long>(info.wall_particles), threads);
+              static_cast<long long>(info.wall_particles), session.threads);
   std::printf("lattice %s: dq = 2^%d m, dp = 2^%d kg m/s; dt = %.6g s\n", width_name(info.lattice.width).c_str(),
               info.lattice.quanta.position_exponent, info.lattice.quanta.momentum_exponent, info.dt);
+  if (session.restarted) std::printf("continuing from step %lld, t = %.6g s\n", session.engine->steps_done(), session.engine->time());
 }
 
-void add_common_json(JsonObject& json, const Scene& scene, const Engine& engine, int threads) {
-  const EngineInfo& info = engine.info();
-  json.add("case", scene.name)
-      .add("scene_file", scene.source_path)
+void add_common_json(JsonObject& json, const Session& session) {
+  const EngineInfo& info = session.engine->info();
+  json.add("case", session.scene.name)
+      .add("scene_file", session.scene.source_path)
       .add("particles", static_cast<long long>(info.fluid_particles + info.wall_particles))
       .add("fluid_particles", static_cast<long long>(info.fluid_particles))
       .add("wall_particles", static_cast<long long>(info.wall_particles))
-      .add("threads", static_cast<long long>(threads))
+      .add("threads", static_cast<long long>(session.threads))
       .add("lattice", width_name(info.lattice.width))
       .add("lattice_bits", static_cast<long long>(info.lattice.bits_available))
       .add("dt", info.dt)
@@ -84,27 +54,113 @@ void add_common_json(JsonObject& json, const Scene& scene, const Engine& engine,
 
 struct Timing {
   double seconds = 0;
-  double particle_steps_per_second = 0;
-  double fluid_particle_steps_per_second = 0;
+  long long steps = 0;
+  void add(const Timing& other) {
+    seconds += other.seconds;
+    steps += other.steps;
+  }
+  double particle_steps_per_second(const Engine& engine, bool fluid_only = false) const {
+    const auto& info = engine.info();
+    const double particles = static_cast<double>(info.fluid_particles + (fluid_only ? 0 : info.wall_particles));
+    return seconds > 0 ? particles * static_cast<double>(steps) / seconds : 0.0;
+  }
 };
 
-Timing timed_advance(Engine& engine, long long steps, const std::string& label) {
-  auto start = std::chrono::steady_clock::now();
-  engine.advance(steps, progress_printer(label, steps, engine));
-  Timing timing;
-  timing.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const double all = static_cast<double>(engine.info().fluid_particles + engine.info().wall_particles);
-  const double fluid = static_cast<double>(engine.info().fluid_particles);
-  const double work = static_cast<double>(steps) / std::max(timing.seconds, 1e-12);
-  timing.particle_steps_per_second = all * work;
-  timing.fluid_particle_steps_per_second = fluid * work;
-  return timing;
+// Positions at the snapshot points of a forward leg, to measure the
+// reversal error when the backward leg passes the same time.
+struct ReversalCheck {
+  std::map<long long, std::array<std::vector<double>, 3>> positions; // by signed step, metres
+  bool recording = true;
+  bool enabled = true;
+  long long measure(const StateRecord& state, double position_quantum, double& metres) const;
+};
+
+std::array<std::vector<double>, 3> positions_of(const StateRecord& state, double position_quantum) {
+  std::array<std::vector<double>, 3> out;
+  for (int axis = 0; axis < state.dimension; ++axis) {
+    out[axis].resize(state.size());
+    for (std::size_t i = 0; i < state.size(); ++i) {
+      out[axis][i] = state.width == Width::float64 ? state.position_real[axis][i]
+                                                   : static_cast<double>(state.position[axis][i]) * position_quantum;
+    }
+  }
+  return out;
 }
 
-void report_failure(const RunFailure& failure, const Engine* engine) {
-  std::fprintf(stderr, "revsph: run failed: %s at step %lld, particle %lld\n", failure.cause.c_str(), failure.step,
-               static_cast<long long>(failure.particle_id));
-  (void)engine;
+// Runs one leg of `steps` steps: the time series every `sample_every`
+// steps, a snapshot every `snapshot_every` (the leg's last state is left
+// to the caller, which names it). Returns false when a stop signal ended it
+// early (after a complete step).
+bool drive(Session& session, long long steps, const std::string& label, long long snapshot_every, long long sample_every,
+           ReversalCheck* reversal, Timing& timing) {
+  Engine& engine = *session.engine;
+  RunOutput& output = *session.output;
+  const double dq = std::ldexp(1.0, engine.info().lattice.quanta.position_exponent);
+  Progress progress(label, steps, engine);
+  long long done = 0;
+  const auto started = std::chrono::steady_clock::now();
+  while (done < steps) {
+    const long long to_sample = sample_every - done % sample_every;
+    const long long to_snapshot = snapshot_every - done % snapshot_every;
+    const long long chunk = std::min({to_sample, to_snapshot, steps - done});
+    const long long before = engine.steps_done();
+    const long long base = done;
+    engine.advance(chunk, [&](long long k) { progress.update(base + k); });
+    done += engine.steps_done() - before;
+    if (engine.stop_requested()) break;
+    long long error = -1;
+    const bool at_snapshot = done % snapshot_every == 0 || done == steps;
+    if (at_snapshot && output.enabled()) {
+      if (done < steps) output.snapshot(engine);
+      if (reversal && reversal->enabled) {
+        StateRecord state = engine.export_state();
+        if (reversal->recording) {
+          reversal->positions[state.signed_steps] = positions_of(state, dq);
+        } else if (auto found = reversal->positions.find(state.signed_steps); found != reversal->positions.end()) {
+          double largest = 0;
+          auto now = positions_of(state, dq);
+          for (int axis = 0; axis < state.dimension; ++axis) {
+            for (std::size_t i = 0; i < state.size(); ++i) largest = std::max(largest, std::fabs(now[axis][i] - found->second[axis][i]));
+          }
+          error = state.width == Width::float64 ? static_cast<long long>(std::ceil(largest / dq)) : std::llround(largest / dq);
+        }
+      }
+    }
+    if (done % sample_every == 0 || done == steps) output.sample(engine, error);
+  }
+  progress.finish();
+  timing.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  timing.steps += done;
+  return !engine.stop_requested();
+}
+
+// Writes the checkpoint after a stop signal and prints how to resume.
+int interrupted(Session& session, long long remaining, const std::string& what) {
+  std::string checkpoint = session.output->snapshot(*session.engine, "checkpoint");
+  session.output->finish(*session.engine);
+  const int signal = stop_signal();
+  std::fprintf(stderr, "revsph: interrupted by %s at step %lld (t = %.6g s)%s\n", signal == SIGTERM ? "SIGTERM" : "SIGINT",
+               session.engine->steps_done(), session.engine->time(), what.c_str());
+  if (!checkpoint.empty()) {
+    std::fprintf(stderr, "revsph: checkpoint %s; resume with: %s\n", checkpoint.c_str(),
+                 resume_command(checkpoint, remaining, session.output->directory()).c_str());
+  } else {
+    std::fprintf(stderr, "revsph: no checkpoint written (output is off)\n");
+  }
+  return 128 + (signal ? signal : SIGINT);
+}
+
+int failed(Session& session, const RunFailure& failure) {
+  std::string path;
+  try {
+    path = session.output->snapshot(*session.engine, "failed");
+    session.output->finish(*session.engine);
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "revsph: could not write the last good state: %s\n", error.what());
+  }
+  std::fprintf(stderr, "revsph: run failed: %s at step %lld, particle %lld%s%s\n", failure.cause.c_str(), failure.step,
+               static_cast<long long>(failure.particle_id), path.empty() ? "" : "; last good state in ", path.c_str());
+  return exit_run_failed;
 }
 
 template <class Body>
@@ -115,47 +171,78 @@ int guarded(Body&& body) {
     std::fprintf(stderr, "revsph: error: %s\n", error.what());
     return exit_bad_input;
   } catch (const RunFailure& failure) {
-    report_failure(failure, nullptr);
+    std::fprintf(stderr, "revsph: run failed: %s at step %lld, particle %lld\n", failure.cause.c_str(), failure.step,
+                 static_cast<long long>(failure.particle_id));
+    return exit_run_failed;
+  } catch (const std::runtime_error& error) {
+    std::fprintf(stderr, "revsph: error: %s\n", error.what());
     return exit_run_failed;
   }
+}
+
+void print_outputs(const Session& session, const std::string& picture) {
+  if (!session.output->enabled()) return;
+  std::printf("output in %s/: snapshots %s_*.h5 (series %s.xmf for ParaView), time series %s_timeseries.csv\n",
+              session.output->directory().c_str(), session.scene.name.c_str(), session.scene.name.c_str(),
+              session.scene.name.c_str());
+  if (!picture.empty()) std::printf("picture: %s (coloured by %s)\n", picture.c_str(), session.scene.picture_field.c_str());
 }
 
 } // namespace
 
 int command_run(const CommonOptions& common, const RunOptions& options) {
   return guarded([&] {
-    Scene scene = load_scene(common);
-    const int threads = threads_in_use(common);
-    auto engine = make_engine(scene);
-    long long steps = options.steps >= 0 ? options.steps : scene.steps;
-    if (options.until >= 0) steps = static_cast<long long>(std::ceil(options.until / engine->info().dt - 1e-9));
-    describe(scene, *engine, threads);
-    const auto momentum_initial = engine->total_momentum();
-    const EnergyReport energy_initial = engine->energy();
-    Timing timing = timed_advance(*engine, steps, "run");
-    const EnergyReport energy_final = engine->energy();
-    const auto momentum_final = engine->total_momentum();
-    std::printf("ran %lld steps to t = %.6g s in %.3f s: %.4g particle-steps/s\n", steps, engine->time(), timing.seconds,
-                timing.particle_steps_per_second);
+    Session session = open_session(common, true);
+    Engine& engine = *session.engine;
+    long long steps = options.steps >= 0 ? options.steps : session.scene.steps;
+    if (options.until >= 0) {
+      steps = std::max(0LL, static_cast<long long>(std::ceil((options.until - engine.time()) / engine.info().dt - 1e-9)));
+    }
+    describe(session);
+    install_stop_signals(engine);
+    const auto momentum_initial = engine.total_momentum();
+    const EnergyReport energy_initial = engine.energy();
+    const long long snapshot_every = snapshot_interval(session.scene, engine.info().dt, steps);
+    const long long sample_every = std::max(1LL, std::min(snapshot_every, steps / 200));
+    if (!session.restarted) session.output->snapshot(engine);
+    session.output->sample(engine);
+    Timing timing;
+    try {
+      if (!drive(session, steps, "run", snapshot_every, sample_every, nullptr, timing)) {
+        return interrupted(session, steps - timing.steps, "");
+      }
+    } catch (const RunFailure& failure) {
+      return failed(session, failure);
+    }
+    session.output->snapshot(engine);
+    const std::string picture = session.output->finish(engine);
+    const EnergyReport energy_final = engine.energy();
+    const auto momentum_final = engine.total_momentum();
+    const double rate = timing.particle_steps_per_second(engine);
+    std::printf("ran %lld steps to t = %.6g s in %.3f s: %.4g particle-steps/s\n", steps, engine.time(), timing.seconds, rate);
     std::printf("energy %.10g -> %.10g J (relative change %.3g); max speed %.4g m/s\n", energy_initial.total(),
                 energy_final.total(), (energy_final.total() - energy_initial.total()) / std::fabs(energy_initial.total()),
-                engine->max_speed());
+                engine.max_speed());
     std::printf("total momentum [%s] -> [%s] (lattice units); state hash %s\n", join(momentum_initial).c_str(),
-                join(momentum_final).c_str(), hex(engine->state_hash()).c_str());
+                join(momentum_final).c_str(), hex64(engine.state_hash()).c_str());
+    print_outputs(session, picture);
     if (common.json) {
       JsonObject json;
-      add_common_json(json, scene, *engine, threads);
+      add_common_json(json, session);
       json.add("steps", steps)
-          .add("time", engine->time())
-          .add("state_hash", hex(engine->state_hash()))
+          .add("steps_done", engine.steps_done())
+          .add("time", engine.time())
+          .add("state_hash", hex64(engine.state_hash()))
           .add("total_momentum_initial", momentum_initial)
           .add("total_momentum_final", momentum_final)
           .add("energy_initial", energy_initial.total())
           .add("energy_final", energy_final.total())
-          .add("max_speed", engine->max_speed())
+          .add("max_speed", engine.max_speed())
           .add("wall_seconds", timing.seconds)
-          .add("particle_steps_per_second", timing.particle_steps_per_second)
-          .add("fluid_particle_steps_per_second", timing.fluid_particle_steps_per_second);
+          .add("particle_steps_per_second", rate)
+          .add("fluid_particle_steps_per_second", timing.particle_steps_per_second(engine, true))
+          .add("last_snapshot", session.output->last_snapshot())
+          .add("picture", picture);
       std::printf("%s\n", json.text().c_str());
     }
     return 0;
@@ -164,65 +251,99 @@ int command_run(const CommonOptions& common, const RunOptions& options) {
 
 int command_roundtrip(const CommonOptions& common, const RunOptions& options) {
   return guarded([&] {
-    Scene scene = load_scene(common);
-    const int threads = threads_in_use(common);
-    auto engine = make_engine(scene);
-    const long long steps = options.steps >= 0 ? options.steps : scene.steps;
-    describe(scene, *engine, threads);
-    engine->save_reference();
-    const auto momentum_initial = engine->total_momentum();
-    const EnergyReport energy_initial = engine->energy();
-    const std::uint64_t hash_initial = engine->state_hash();
-    Timing forward = timed_advance(*engine, steps, "forward");
-    const double max_speed_forward = engine->max_speed();
-    const std::uint64_t hash_turn = engine->state_hash();
-    const EnergyReport energy_turn = engine->energy();
-    engine->flip_momenta();
-    Timing backward = timed_advance(*engine, steps, "backward");
-    engine->flip_momenta();
-    const EnergyReport energy_final = engine->energy();
-    const auto momentum_final = engine->total_momentum();
-    const CompareReport comparison = engine->compare_to_reference();
-    const double seconds = forward.seconds + backward.seconds;
-    const double rate = (forward.particle_steps_per_second * forward.seconds + backward.particle_steps_per_second * backward.seconds) / seconds;
-    const double fluid_rate = rate * static_cast<double>(engine->info().fluid_particles) /
-                              static_cast<double>(engine->info().fluid_particles + engine->info().wall_particles);
-    std::printf("forward %lld steps to t = %.6g s, back to t = %.6g s: %.3f s, %.4g particle-steps/s\n", steps,
-                steps * engine->info().dt, engine->time(), seconds, rate);
+    Session session = open_session(common, true);
+    Engine& engine = *session.engine;
+    const long long steps = options.steps >= 0 ? options.steps : session.scene.steps;
+    // From a snapshot the run is reversed first: back N steps (recovering
+    // the state N steps earlier), then forward again to the snapshot.
+    const bool backward_first = session.restarted;
+    describe(session);
+    install_stop_signals(engine);
+    engine.save_reference();
+    const auto momentum_initial = engine.total_momentum();
+    const EnergyReport energy_initial = engine.energy();
+    const std::string hash_initial = hex64(engine.state_hash());
+    const long long snapshot_every = snapshot_interval(session.scene, engine.info().dt, steps);
+    const long long sample_every = std::max(1LL, std::min(snapshot_every, steps / 200));
+    ReversalCheck reversal;
+    reversal.enabled = engine.info().fluid_particles + engine.info().wall_particles <= 200000;
+    if (!session.restarted) session.output->snapshot(engine);
+    if (session.output->enabled() && reversal.enabled) {
+      reversal.positions[engine.export_state().signed_steps] =
+          positions_of(engine.export_state(), std::ldexp(1.0, engine.info().lattice.quanta.position_exponent));
+    }
+    session.output->sample(engine);
+    Timing timing;
+    std::string hash_turn, turn_snapshot, picture;
+    EnergyReport energy_turn;
+    double max_speed_first = 0;
+    try {
+      if (backward_first) engine.flip_momenta();
+      bool complete = drive(session, steps, backward_first ? "backward" : "forward", snapshot_every, sample_every, &reversal, timing);
+      if (backward_first) engine.flip_momenta();
+      if (!complete) return interrupted(session, 0, " during a roundtrip (the checkpoint is a plain state)");
+      max_speed_first = engine.max_speed();
+      hash_turn = hex64(engine.state_hash());
+      energy_turn = engine.energy();
+      if (session.output->enabled()) {
+        turn_snapshot = session.output->snapshot(engine, "turn");
+        picture = session.output->picture(engine.export_state());
+      }
+      reversal.recording = false;
+      if (!backward_first) engine.flip_momenta();
+      complete = drive(session, steps, backward_first ? "forward" : "backward", snapshot_every, sample_every, &reversal, timing);
+      if (!backward_first) engine.flip_momenta();
+      if (!complete) return interrupted(session, 0, " during a roundtrip (the checkpoint is a plain state)");
+    } catch (const RunFailure& failure) {
+      return failed(session, failure);
+    }
+    const std::string end_snapshot = session.output->snapshot(engine, "end");
+    session.output->finish(engine, false);
+    const EnergyReport energy_final = engine.energy();
+    const auto momentum_final = engine.total_momentum();
+    const CompareReport comparison = engine.compare_to_reference();
+    const double rate = timing.particle_steps_per_second(engine);
+    const double dt = engine.info().dt;
+    std::printf("%s %lld steps to t = %.6g s, %s to t = %.6g s: %.3f s, %.4g particle-steps/s\n",
+                backward_first ? "backward" : "forward", steps, (backward_first ? -1.0 : 1.0) * steps * dt + (engine.time()),
+                backward_first ? "forward" : "back", engine.time(), timing.seconds, rate);
     std::printf("energy %.10g J at start, %.10g J at the turn, %.10g J at the end\n", energy_initial.total(),
                 energy_turn.total(), energy_final.total());
-    std::printf("state hash %s at start, %s at the turn, %s at the end\n", hex(hash_initial).c_str(),
-                hex(hash_turn).c_str(), hex(engine->state_hash()).c_str());
+    std::printf("state hash %s at start, %s at the turn, %s at the end\n", hash_initial.c_str(), hash_turn.c_str(),
+                hex64(engine.state_hash()).c_str());
     if (comparison.exact) {
       std::printf("exact: every integer of the state is back (%lld particles)\n",
-                  static_cast<long long>(engine->info().fluid_particles + engine->info().wall_particles));
+                  static_cast<long long>(engine.info().fluid_particles + engine.info().wall_particles));
     } else {
       std::printf("NOT exact: %lld particles differ, largest difference %s (lattice units), %.3g m in position\n",
                   static_cast<long long>(comparison.particles_differing), comparison.max_lattice_difference.c_str(),
                   comparison.max_position_difference);
     }
-    if (!engine->info().irreversible_terms.empty()) {
-      for (const auto& term : engine->info().irreversible_terms) std::printf("irreversible: %s\n", term.c_str());
-    }
+    for (const auto& term : engine.info().irreversible_terms) std::printf("irreversible: %s\n", term.c_str());
+    print_outputs(session, picture);
     if (common.json) {
       JsonObject json;
-      add_common_json(json, scene, *engine, threads);
+      add_common_json(json, session);
       json.add("steps", steps)
-          .add("state_hash", hex(engine->state_hash()))
-          .add("state_hash_turn", hex(hash_turn))
+          .add("backward_first", backward_first)
+          .add("state_hash", hex64(engine.state_hash()))
+          .add("state_hash_turn", hash_turn)
           .add("total_momentum_initial", momentum_initial)
           .add("total_momentum_final", momentum_final)
           .add("energy_initial", energy_initial.total())
           .add("energy_turn", energy_turn.total())
           .add("energy_final", energy_final.total())
-          .add("max_speed_forward", max_speed_forward)
-          .add("wall_seconds", seconds)
+          .add("max_speed_turn", max_speed_first)
+          .add("wall_seconds", timing.seconds)
           .add("particle_steps_per_second", rate)
-          .add("fluid_particle_steps_per_second", fluid_rate)
+          .add("fluid_particle_steps_per_second", timing.particle_steps_per_second(engine, true))
           .add("exact", comparison.exact)
           .add("particles_differing", static_cast<long long>(comparison.particles_differing))
           .add("max_lattice_diff", comparison.max_lattice_difference)
-          .add("max_position_diff", comparison.max_position_difference);
+          .add("max_position_diff", comparison.max_position_difference)
+          .add("turn_snapshot", turn_snapshot)
+          .add("last_snapshot", end_snapshot)
+          .add("picture", picture);
       std::printf("%s\n", json.text().c_str());
     }
     return comparison.exact ? 0 : exit_not_exact;
@@ -231,9 +352,9 @@ int command_roundtrip(const CommonOptions& common, const RunOptions& options) {
 
 int command_info(const CommonOptions& common) {
   return guarded([&] {
-    Scene scene = load_scene(common);
-    auto engine = make_engine(scene);
-    const EngineInfo& info = engine->info();
+    Session session = open_session(common, false);
+    const Scene& scene = session.scene;
+    const EngineInfo& info = session.engine->info();
     std::printf("case %s (%s)\n", scene.name.c_str(), scene.source_path.c_str());
     if (!scene.description.empty()) std::printf("  %s\n", scene.description.c_str());
     std::printf("dimension %d; particles %lld fluid + %lld wall; spacing %.6g m; support %.6g m (%.3g spacings, %s)\n",
@@ -253,7 +374,7 @@ int command_info(const CommonOptions& common) {
     }
     if (common.json) {
       JsonObject json;
-      add_common_json(json, scene, *engine, omp_get_max_threads());
+      add_common_json(json, session);
       json.add("dimension", static_cast<long long>(scene.dimension))
           .add("position_quantum_exponent", static_cast<long long>(info.lattice.quanta.position_exponent))
           .add("momentum_quantum_exponent", static_cast<long long>(info.lattice.quanta.momentum_exponent))
@@ -265,6 +386,71 @@ int command_info(const CommonOptions& common) {
       std::printf("%s\n", json.text().c_str());
     }
     return 0;
+  });
+}
+
+int command_diff(const std::string& first, const std::string& second, bool json_output) {
+  return guarded([&] {
+    const Snapshot a = read_snapshot(first);
+    const Snapshot b = read_snapshot(second);
+    if (a.state.dimension != b.state.dimension || a.state.size() != b.state.size()) {
+      throw InputError(second + ": not the same particles as " + first + " (dimension or count differ)");
+    }
+    const bool lattice = a.state.width != Width::float64 && b.state.width != Width::float64;
+    if (lattice && (a.state.quanta.position_exponent != b.state.quanta.position_exponent ||
+                    a.state.quanta.momentum_exponent != b.state.quanta.momentum_exponent)) {
+      throw InputError(second + ": lattice quanta differ from " + first + "'s; states are not comparable integer by integer");
+    }
+    if (a.state.width == Width::float64 || b.state.width == Width::float64) {
+      if (a.state.width != b.state.width) throw InputError(second + ": one snapshot is on the lattice, the other in plain double");
+    }
+    long long differing = 0;
+    int128 largest = 0;
+    double largest_real = 0;
+    for (std::size_t i = 0; i < a.state.size(); ++i) {
+      bool differs = false;
+      for (int axis = 0; axis < a.state.dimension; ++axis) {
+        if (lattice) {
+          int128 dq = a.state.position[axis][i] - b.state.position[axis][i];
+          int128 dp = a.state.momentum[axis][i] - b.state.momentum[axis][i];
+          if (dq < 0) dq = -dq;
+          if (dp < 0) dp = -dp;
+          largest = std::max({largest, dq, dp});
+          differs |= dq != 0 || dp != 0;
+        } else {
+          const double dq = std::fabs(a.state.position_real[axis][i] - b.state.position_real[axis][i]);
+          const double dp = std::fabs(a.state.momentum_real[axis][i] - b.state.momentum_real[axis][i]);
+          largest_real = std::max(largest_real, dq);
+          differs |= dq != 0 || dp != 0;
+        }
+      }
+      differing += differs;
+    }
+    std::string largest_text;
+    if (lattice) {
+      int128 value = largest;
+      do {
+        largest_text.insert(largest_text.begin(), static_cast<char>('0' + static_cast<int>(value % 10)));
+        value /= 10;
+      } while (value > 0);
+    } else {
+      largest_text = std::to_string(largest_real) + " m";
+    }
+    if (differing == 0) {
+      std::printf("identical: %zu particles, every integer equal (state hash %s)\n", a.state.size(), a.metadata.state_hash.c_str());
+    } else {
+      std::printf("differ: %lld of %zu particles, largest difference %s%s\n", differing, a.state.size(), largest_text.c_str(),
+                  lattice ? " (lattice units)" : "");
+    }
+    if (json_output) {
+      JsonObject json;
+      json.add("first", first).add("second", second).add("identical", differing == 0)
+          .add("particles", static_cast<long long>(a.state.size()))
+          .add("particles_differing", differing).add("max_lattice_diff", largest_text)
+          .add("state_hash_first", a.metadata.state_hash).add("state_hash_second", b.metadata.state_hash);
+      std::printf("%s\n", json.text().c_str());
+    }
+    return differing == 0 ? 0 : exit_not_exact;
   });
 }
 

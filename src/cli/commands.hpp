@@ -1,5 +1,6 @@
 // The revsph subcommands. Each returns the process exit code:
-// 0 success, 1 roundtrip not exact, 2 bad input, 3 run failed.
+// 0 success, 1 roundtrip not exact or states differ, 2 bad input, 3 run
+// failed, 130/143 interrupted by SIGINT/SIGTERM (a checkpoint was written).
 #pragma once
 
 #include <string>
@@ -12,6 +13,9 @@ struct CommonOptions {
   std::vector<std::string> overrides;
   int threads = 0; // 0: OpenMP's default
   bool json = false;
+  std::string out;      // output folder; empty: the scene's or revsph-output/<case>
+  bool no_output = false;
+  std::string restart;  // snapshot to continue from
 };
 
 struct RunOptions {
@@ -22,5 +26,6 @@ struct RunOptions {
 int command_run(const CommonOptions& common, const RunOptions& run);
 int command_roundtrip(const CommonOptions& common, const RunOptions& run);
 int command_info(const CommonOptions& common);
+int command_diff(const std::string& first, const std::string& second, bool json);
 
 } // namespace revsph::cli

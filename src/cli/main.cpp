@@ -12,25 +12,36 @@ int main(int argc, char** argv) {
 
   CommonOptions common;
   RunOptions run;
-  auto add_common = [&](CLI::App* command, bool threads) {
+  auto add_common = [&](CLI::App* command, bool stepping) {
     command->add_option("case", common.case_path, "scene file (TOML); without it the embedded dam break runs");
     command->add_option("--set", common.overrides, "override a scene value, section.key=value (repeatable)");
-    if (threads) command->add_option("--threads", common.threads, "OpenMP threads (results do not depend on it)")->check(CLI::PositiveNumber);
     command->add_flag("--json", common.json, "end the output with one JSON summary line");
+    if (!stepping) return;
+    command->add_option("--threads", common.threads, "OpenMP threads (results do not depend on it)")->check(CLI::PositiveNumber);
+    command->add_option("--out", common.out, "output folder (default: the scene's output.directory, or revsph-output/<case>)");
+    command->add_flag("--no-output", common.no_output, "write no files");
+    command->add_option("--restart", common.restart, "continue from this snapshot (.h5) instead of the scene's start");
   };
 
-  CLI::App* run_command = app.add_subcommand("run", "advance a scene");
+  CLI::App* run_command = app.add_subcommand("run", "advance a scene, writing snapshots, a time series and a picture");
   add_common(run_command, true);
   auto* steps = run_command->add_option("--steps", run.steps, "steps to run (default: the scene's time.steps)")->check(CLI::NonNegativeNumber);
   auto* until = run_command->add_option("--until", run.until, "simulated time to reach, s")->check(CLI::NonNegativeNumber);
   steps->excludes(until);
 
-  CLI::App* roundtrip_command = app.add_subcommand("roundtrip", "forward N steps, flip momenta, N steps, flip, compare every integer");
+  CLI::App* roundtrip_command = app.add_subcommand(
+      "roundtrip", "forward N steps, flip momenta, N steps, flip, compare every integer (from --restart: backward first)");
   add_common(roundtrip_command, true);
   roundtrip_command->add_option("--steps", run.steps, "steps each way (default: the scene's time.steps)")->check(CLI::NonNegativeNumber);
 
   CLI::App* info_command = app.add_subcommand("info", "particles, lattice width and quanta and why, dt, reversibility");
   add_common(info_command, false);
+
+  std::string first, second;
+  CLI::App* diff_command = app.add_subcommand("diff", "compare the integer states of two snapshots; exit 0 when identical");
+  diff_command->add_option("first", first, "snapshot (.h5)")->required();
+  diff_command->add_option("second", second, "snapshot (.h5)")->required();
+  diff_command->add_flag("--json", common.json, "end the output with one JSON summary line");
 
   try {
     app.parse(argc, argv);
@@ -47,5 +58,6 @@ int main(int argc, char** argv) {
   }
   if (*run_command) return command_run(common, run);
   if (*roundtrip_command) return command_roundtrip(common, run);
+  if (*diff_command) return command_diff(first, second, common.json);
   return command_info(common);
 }

@@ -1,0 +1,64 @@
+// What a run leaves behind in its output folder: HDF5 snapshots at the
+// scene's cadence, an XDMF series over them (ParaView, VisIt), a time series
+// CSV (energy components, max speed, momentum, reversal error) and a PNG of
+// the last snapshot. Every file is written under a temporary name and
+// renamed, so an interrupted run never leaves a truncated file in place of a
+// good one.
+#pragma once
+
+#include "revsph/engine.hpp"
+#include "revsph/io/snapshot.hpp"
+#include "revsph/scene.hpp"
+
+#include <string>
+#include <vector>
+
+namespace revsph {
+
+struct SeriesEntry {
+  std::string file; // name inside the output folder
+  long long steps;
+  double time;
+  std::size_t particles;
+};
+
+class RunOutput {
+public:
+  // directory empty: output disabled (nothing is written).
+  RunOutput(const Scene& scene, std::string directory);
+
+  bool enabled() const { return !directory_.empty(); }
+  const std::string& directory() const { return directory_; }
+
+  // Writes a snapshot of the engine's current state, adds it to the series
+  // and returns its path. `tag` is appended to the name ("failed", ...).
+  std::string snapshot(Engine& engine, const std::string& tag = "");
+  // One time-series row. reversal_error < 0: not applicable.
+  void sample(Engine& engine, long long reversal_error = -1);
+  // Rewrites the XDMF series and the time series, and draws the picture of
+  // the last snapshot if it is of the engine's current state. Returns the
+  // picture path ("" if none).
+  std::string finish(Engine& engine, bool draw = true);
+  // Draws a picture of `state`, coloured by the scene's output.picture field.
+  std::string picture(const StateRecord& state);
+
+  const std::string& last_snapshot() const { return last_snapshot_; }
+  SnapshotMetadata metadata(Engine& engine) const;
+
+private:
+  void write_series() const;
+  void write_timeseries() const;
+
+  const Scene& scene_;
+  std::string directory_;
+  std::vector<SeriesEntry> series_;
+  std::vector<std::string> rows_;
+  std::string last_snapshot_;
+  StateRecord last_state_;
+};
+
+// The steps between snapshots for a run of `total` steps: the scene's
+// output.every_steps, or output.every_time / dt, or a tenth of the run.
+long long snapshot_interval(const Scene& scene, double dt, long long total);
+
+} // namespace revsph

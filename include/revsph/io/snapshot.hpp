@@ -1,0 +1,50 @@
+// HDF5 snapshots: the exact integer state, per-particle constants, derived
+// fields for viewing, and everything needed to continue the run (the scene
+// text, lattice, step, time). Format: docs/snapshot-format.md.
+#pragma once
+
+#include "revsph/engine.hpp"
+
+#include <string>
+
+namespace revsph {
+
+constexpr int snapshot_format_version = 1;
+
+struct SnapshotMetadata {
+  std::string case_name;
+  std::string scene_source;    // where the scene came from (file path or <embedded ...>)
+  std::string scene_toml;      // the scene text as read
+  std::string scene_overrides; // the --set arguments, one per line
+  std::string program_version;
+  std::string git_commit;
+  std::string state_hash;      // hex, as `revsph run --json` prints it
+  double time = 0;             // s
+  double dt = 0;               // s
+  Vector3 box_lower{0, 0, 0};  // m
+};
+
+struct Snapshot {
+  StateRecord state;
+  SnapshotMetadata metadata;
+};
+
+// Writes under a temporary name in the same folder and renames it into
+// place, so a reader never sees a half-written file under `path`. Throws
+// std::runtime_error on an I/O error (the old file, if any, is untouched).
+void write_snapshot(const std::string& path, const StateRecord& state, const SnapshotMetadata& metadata);
+
+// Reads and checks a snapshot: format, version, shapes, and the state hash
+// recomputed from the integers read. Throws InputError "path: what".
+Snapshot read_snapshot(const std::string& path);
+
+// FNV-1a over (q, p) of every particle in id order, exactly as
+// Engine::state_hash computes it.
+std::uint64_t hash_state(const StateRecord& state);
+
+std::string hex64(std::uint64_t value);
+
+// Writes `text` to `path` through a temporary file and a rename.
+void write_file_atomically(const std::string& path, const std::string& text);
+
+} // namespace revsph

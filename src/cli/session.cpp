@@ -1,0 +1,88 @@
+#include "session.hpp"
+
+#include "revsph/io/snapshot.hpp"
+
+#include <csignal>
+#include <filesystem>
+#include <omp.h>
+#include <sstream>
+
+namespace revsph::cli {
+
+namespace {
+
+Engine* stopping_engine = nullptr;
+volatile std::sig_atomic_t received_signal = 0;
+
+void on_stop_signal(int signal) {
+  received_signal = signal;
+  if (stopping_engine) stopping_engine->request_stop();
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::stringstream stream(text);
+  for (std::string line; std::getline(stream, line);) {
+    if (!line.empty()) lines.push_back(line);
+  }
+  return lines;
+}
+
+} // namespace
+
+Session open_session(const CommonOptions& common, bool with_output) {
+  Session session;
+  if (common.threads > 0) omp_set_num_threads(common.threads);
+  session.threads = omp_get_max_threads();
+  Snapshot snapshot;
+  if (!common.restart.empty()) {
+    if (!common.case_path.empty()) throw InputError(common.restart + ": give either a scene file or --restart, not both");
+    snapshot = read_snapshot(common.restart);
+    // The snapshot's own scene, its overrides, then any new ones.
+    std::vector<std::string> overrides = lines_of(snapshot.metadata.scene_overrides);
+    overrides.insert(overrides.end(), common.overrides.begin(), common.overrides.end());
+    session.scene = parse_scene_text(snapshot.metadata.scene_toml, snapshot.metadata.scene_source, overrides);
+    session.restarted = true;
+  } else if (common.case_path.empty()) {
+    session.scene = parse_scene_text(default_scene_text(), "<embedded dam_break_coarse>", common.overrides);
+  } else {
+    session.scene = parse_scene_file(common.case_path, common.overrides);
+  }
+  session.engine = make_engine(session.scene);
+  if (session.restarted) {
+    try {
+      session.engine->import_state(snapshot.state);
+    } catch (const InputError& error) {
+      throw InputError(common.restart + ": " + error.what());
+    }
+  }
+  std::string directory;
+  if (with_output && !common.no_output && session.scene.output_enabled) {
+    if (!common.out.empty()) directory = common.out;
+    else if (!session.scene.output_directory.empty()) directory = session.scene.output_directory;
+    else if (session.restarted) directory = std::filesystem::path(common.restart).parent_path().string();
+    else directory = "revsph-output/" + session.scene.name;
+    if (directory.empty()) directory = ".";
+  }
+  session.output = std::make_unique<RunOutput>(session.scene, directory);
+  return session;
+}
+
+void install_stop_signals(Engine& engine) {
+  stopping_engine = &engine;
+  struct sigaction action {};
+  action.sa_handler = on_stop_signal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+int stop_signal() { return received_signal; }
+
+std::string resume_command(const std::string& snapshot, long long steps, const std::string& out) {
+  std::string command = "revsph run --restart " + snapshot + " --steps " + std::to_string(steps);
+  if (!out.empty()) command += " --out " + out;
+  return command;
+}
+
+} // namespace revsph::cli

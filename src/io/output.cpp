@@ -1,0 +1,141 @@
+#include "revsph/io/output.hpp"
+#include "revsph/io/picture.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+
+namespace revsph {
+
+long long snapshot_interval(const Scene& scene, double dt, long long total) {
+  if (scene.output_every_steps > 0) return scene.output_every_steps;
+  if (scene.output_every_time > 0) return std::max(1LL, static_cast<long long>(std::llround(scene.output_every_time / dt)));
+  return std::max(1LL, total / 10);
+}
+
+RunOutput::RunOutput(const Scene& scene, std::string directory) : scene_(scene), directory_(std::move(directory)) {
+  if (!enabled()) return;
+  std::error_code error;
+  std::filesystem::create_directories(directory_, error);
+  if (error) throw std::runtime_error(directory_ + ": cannot create the output folder: " + error.message());
+  // A continued run extends the series already in the folder.
+  const std::string prefix = scene_.name + "_";
+  std::vector<std::filesystem::path> existing;
+  for (const auto& entry : std::filesystem::directory_iterator(directory_)) {
+    const std::string name = entry.path().filename().string();
+    if (entry.path().extension() == ".h5" && name.rfind(prefix, 0) == 0) existing.push_back(entry.path());
+  }
+  std::sort(existing.begin(), existing.end());
+  for (const auto& path : existing) {
+    try {
+      Snapshot old = read_snapshot(path.string());
+      series_.push_back({path.filename().string(), old.state.steps, old.metadata.time, old.state.size()});
+    } catch (const InputError&) {
+      // Not readable: left out of the series, never overwritten by name.
+    }
+  }
+}
+
+SnapshotMetadata RunOutput::metadata(Engine& engine) const {
+  SnapshotMetadata meta;
+  meta.case_name = scene_.name;
+  meta.scene_source = scene_.source_path;
+  meta.scene_toml = scene_.source_text;
+  for (const auto& assignment : scene_.overrides) meta.scene_overrides += assignment + "\n";
+  meta.program_version = REVSPH_VERSION;
+  meta.git_commit = REVSPH_GIT_COMMIT;
+  meta.state_hash = hex64(engine.state_hash());
+  meta.time = engine.time();
+  meta.dt = engine.info().dt;
+  meta.box_lower = scene_.box_lower();
+  return meta;
+}
+
+std::string RunOutput::snapshot(Engine& engine, const std::string& tag) {
+  if (!enabled()) return "";
+  char name[64];
+  std::snprintf(name, sizeof name, "_%09lld", engine.steps_done());
+  const std::string file = scene_.name + name + (tag.empty() ? "" : "_" + tag) + ".h5";
+  const std::string path = (std::filesystem::path(directory_) / file).string();
+  last_state_ = engine.export_state();
+  write_snapshot(path, last_state_, metadata(engine));
+  series_.erase(std::remove_if(series_.begin(), series_.end(), [&](const SeriesEntry& e) { return e.file == file; }), series_.end());
+  series_.push_back({file, engine.steps_done(), engine.time(), last_state_.size()});
+  last_snapshot_ = path;
+  write_series();
+  return path;
+}
+
+void RunOutput::sample(Engine& engine, long long reversal_error) {
+  if (!enabled()) return;
+  const EnergyReport energy = engine.energy();
+  std::ostringstream row;
+  row.precision(17);
+  row << engine.steps_done() << "," << engine.time() << "," << engine.direction() << "," << energy.kinetic << ","
+      << energy.internal << "," << energy.gravitational << "," << energy.wall << "," << energy.total() << ","
+      << engine.max_speed();
+  const auto momentum = engine.total_momentum();
+  for (int axis = 0; axis < 3; ++axis) row << "," << (axis < static_cast<int>(momentum.size()) ? momentum[axis] : "");
+  row << ",";
+  if (reversal_error >= 0) row << reversal_error;
+  rows_.push_back(row.str());
+}
+
+void RunOutput::write_timeseries() const {
+  std::string text =
+      "step,time_s,direction,kinetic_J,internal_J,gravitational_J,wall_J,total_J,max_speed_m_per_s,"
+      "momentum_x_lattice,momentum_y_lattice,momentum_z_lattice,reversal_error_lattice\n";
+  for (const auto& row : rows_) text += row + "\n";
+  write_file_atomically((std::filesystem::path(directory_) / (scene_.name + "_timeseries.csv")).string(), text);
+}
+
+void RunOutput::write_series() const {
+  std::vector<SeriesEntry> sorted = series_;
+  std::stable_sort(sorted.begin(), sorted.end(), [](const SeriesEntry& a, const SeriesEntry& b) { return a.steps < b.steps; });
+  std::ostringstream xml;
+  xml.precision(17);
+  xml << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
+      << "  <Grid Name=\"" << scene_.name << "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  for (const auto& entry : sorted) {
+    const std::size_t n = entry.particles;
+    xml << "   <Grid Name=\"step " << entry.steps << "\" GridType=\"Uniform\">\n"
+        << "    <Time Value=\"" << entry.time << "\"/>\n"
+        << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\"/>\n"
+        << "    <Geometry GeometryType=\"XYZ\">\n"
+        << "     <DataItem Dimensions=\"" << n << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << entry.file
+        << ":/fields/x</DataItem>\n    </Geometry>\n"
+        << "    <Attribute Name=\"v\" AttributeType=\"Vector\" Center=\"Node\">\n"
+        << "     <DataItem Dimensions=\"" << n << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << entry.file
+        << ":/fields/v</DataItem>\n    </Attribute>\n";
+    for (const char* scalar : {"speed", "rho", "P", "kind"}) {
+      xml << "    <Attribute Name=\"" << scalar << "\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+          << "     <DataItem Dimensions=\"" << n << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << entry.file
+          << ":/fields/" << scalar << "</DataItem>\n    </Attribute>\n";
+    }
+    xml << "   </Grid>\n";
+  }
+  xml << "  </Grid>\n </Domain>\n</Xdmf>\n";
+  write_file_atomically((std::filesystem::path(directory_) / (scene_.name + ".xmf")).string(), xml.str());
+}
+
+std::string RunOutput::finish(Engine& engine, bool draw) {
+  if (!enabled()) return "";
+  write_timeseries();
+  write_series();
+  if (!draw || last_snapshot_.empty() || last_state_.steps != engine.steps_done()) return "";
+  return picture(last_state_);
+}
+
+std::string RunOutput::picture(const StateRecord& state) {
+  if (!enabled()) return "";
+  char name[64];
+  std::snprintf(name, sizeof name, "_%09lld_", state.steps);
+  const std::string path =
+      (std::filesystem::path(directory_) / (scene_.name + name + scene_.picture_field + ".png")).string();
+  write_picture(path, state, scene_.picture_field, scene_.box_lower(), scene_.box_upper());
+  return path;
+}
+
+} // namespace revsph
