@@ -32,6 +32,16 @@ std::string eos_name(EosType type) {
   return "?";
 }
 
+std::string one_line(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '\n') out += "\\n";
+    else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) out += '?';
+    else out += c;
+  }
+  return out;
+}
+
 Vector3 Scene::box_lower() const {
   Vector3 lower{0, 0, 0};
   for (int axis = 0; axis < dimension; ++axis) {
@@ -52,11 +62,16 @@ bool Scene::has_walls() const {
   }
   return false;
 }
+double Scene::signal_speed() const {
+  if (eos.type == EosType::ideal_gas) return std::sqrt(eos.gamma * pressure / density);
+  return eos.sound_speed;
+}
 double Scene::time_step() const {
   if (dt > 0) return dt;
-  double c = eos.sound_speed;
-  if (eos.type == EosType::ideal_gas) c = std::sqrt(eos.gamma * pressure / density);
-  return courant * support_radius() / c;
+  return courant * support_radius() / signal_speed();
+}
+double Scene::stability_limit() const {
+  return 0.5 * support_radius() / signal_speed();
 }
 
 namespace {
@@ -205,6 +220,7 @@ Scene read_scene(const toml::table& document, const std::string& source) {
   if (!(scene.courant > 0 && scene.courant <= 2.0)) time.fail("courant", "must be in (0, 2]");
   scene.steps = time.integer("steps", 1000);
   if (scene.steps < 0) time.fail("steps", "must not be negative");
+  scene.check_stability = time.boolean("check_stability", true);
   time.reject_unknown_keys();
 
   SectionReader initial = section("initial");
@@ -268,6 +284,12 @@ Scene read_scene(const toml::table& document, const std::string& source) {
       domain.fail("size", "a periodic extent must be at least 3 kernel supports (" +
                               std::to_string(3.0 * scene.support_radius()) + " m)");
     }
+  }
+  if (scene.check_stability && scene.time_step() > scene.stability_limit()) {
+    std::ostringstream text;
+    text << "dt = " << scene.time_step() << " s is above the stability estimate " << scene.stability_limit()
+         << " s (0.5 R / c); lower it, or set time.check_stability = false to run anyway";
+    time.fail(scene.dt > 0 ? "dt" : "courant", text.str());
   }
   if (scene.lattice.position_resolution > 0.01 * scene.spacing) {
     lattice.fail("position_resolution", "must be finer than 1% of the particle spacing");

@@ -4,15 +4,18 @@ add_executable(revsph_tests
   test_kernels.cpp
   test_scene.cpp
   test_reversibility.cpp
-  test_conservation.cpp)
+  test_conservation.cpp
+  test_snapshot.cpp
+  test_fuzz.cpp)
 target_link_libraries(revsph_tests PRIVATE revsph_core doctest::doctest)
 target_compile_definitions(revsph_tests PRIVATE REVSPH_CASES_DIR="${CMAKE_SOURCE_DIR}/cases")
 
 # One ctest entry per doctest suite, so ctest's summary shows what failed and
 # the two cores run suites side by side.
-foreach(suite lattice kernels scene reversibility conservation)
+foreach(suite lattice kernels scene reversibility conservation snapshot fuzz)
   add_test(NAME ${suite} COMMAND revsph_tests --test-suite=${suite})
 endforeach()
 
 add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:revsph> ${CMAKE_SOURCE_DIR}/cases)
 add_test(NAME cli_roundtrip_and_threads COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_roundtrip.sh $<TARGET_FILE:revsph> ${CMAKE_SOURCE_DIR}/cases)
+add_test(NAME cli_output_restart_signals COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_output.sh $<TARGET_FILE:revsph> ${CMAKE_SOURCE_DIR}/cases)

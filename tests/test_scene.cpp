@@ -133,6 +133,16 @@ TEST_CASE("--set overrides any value and is validated like the file") {
   CHECK(error_of(good, {"lattice.width=int24"}).find("lattice.width: unknown width 'int24'") != std::string::npos);
 }
 
+TEST_CASE("a time step above the stability estimate is refused, unless the scene says otherwise") {
+  std::string message = error_of(good, {"time.courant=0.8"});
+  check_one_line(message);
+  CHECK(message.find("time.courant: dt = ") != std::string::npos);
+  CHECK(message.find("above the stability estimate") != std::string::npos);
+  message = error_of(replace(good, "steps = 10", "steps = 10\ndt = 0.1"));
+  CHECK(message.rfind("scene.toml:18: time.dt: dt = 0.1 s is above the stability estimate 0.0075 s", 0) == 0);
+  CHECK_NOTHROW(parse_scene_text(good, "scene.toml", {"time.courant=0.8", "time.check_stability=false"}));
+}
+
 TEST_CASE("a forced width too narrow for the scene is refused naming the bits needed") {
   Scene scene = parse_scene_text(good, "scene.toml", {"lattice.width=int32"});
   try {

@@ -15,9 +15,12 @@ namespace revsph {
 
 using Vector3 = std::array<double, 3>;
 
-// Bad input: the message is one line, "where: key: what".
+// Bad input: the message is one line, "where: key: what". Control
+// characters (a newline quoted from the input, say) are escaped, so the
+// line stays one line.
+std::string one_line(const std::string& text);
 struct InputError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+  explicit InputError(const std::string& message) : std::runtime_error(one_line(message)) {}
 };
 
 struct FluidBlock {
@@ -64,6 +67,7 @@ struct Scene {
   double dt = 0.0;        // s; 0 means from the Courant number
   double courant = 0.1;   // dt = courant * R / c
   long long steps = 1000; // default step count for run and roundtrip
+  bool check_stability = true; // refuse dt above stability_limit()
 
   // [initial]
   InitialVelocity initial_velocity = InitialVelocity::rest;
@@ -88,6 +92,11 @@ struct Scene {
   Vector3 box_lower() const;
   Vector3 box_upper() const;
   double time_step() const; // dt, or the Courant estimate
+  double signal_speed() const; // m/s, the sound speed (gas: sqrt(gamma P / rho))
+  // The largest dt the scene's explicit step is expected to survive,
+  // 0.5 R / c (flows here stay below Mach 0.3). Measured on dam_break_coarse: stable at
+  // 0.6 R/c, particles escape within 25 steps at 0.7 R/c (docs/status.md).
+  double stability_limit() const;
   bool has_walls() const;
 };
 

@@ -1,0 +1,152 @@
+#include "helpers.hpp"
+
+#include "revsph/io/snapshot.hpp"
+
+#include <doctest/doctest.h>
+#include <filesystem>
+#include <fstream>
+
+using namespace revsph;
+using namespace revsph::testing;
+
+namespace {
+
+std::string temporary_folder(const std::string& name) {
+  auto path = std::filesystem::temp_directory_path() / ("revsph_test_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(path);
+  std::filesystem::create_directories(path);
+  return path.string();
+}
+
+SnapshotMetadata metadata_of(const Scene& scene, Engine& engine) {
+  SnapshotMetadata meta;
+  meta.case_name = scene.name;
+  meta.scene_source = scene.source_path;
+  meta.scene_toml = scene.source_text;
+  for (const auto& line : scene.overrides) meta.scene_overrides += line + "\n";
+  meta.state_hash = hex64(engine.state_hash());
+  meta.time = engine.time();
+  meta.dt = engine.info().dt;
+  return meta;
+}
+
+// A fresh engine of the snapshot's own scene, carrying its state.
+std::unique_ptr<Engine> engine_from(const Snapshot& snapshot) {
+  std::vector<std::string> overrides;
+  std::stringstream lines(snapshot.metadata.scene_overrides);
+  for (std::string line; std::getline(lines, line);) {
+    if (!line.empty()) overrides.push_back(line);
+  }
+  auto engine = make_engine(parse_scene_text(snapshot.metadata.scene_toml, snapshot.metadata.scene_source, overrides));
+  engine->import_state(snapshot.state);
+  return engine;
+}
+
+} // namespace
+
+TEST_SUITE("snapshot") {
+
+TEST_CASE("a snapshot holds the exact state for every width, and its hash is the engine's") {
+  const std::string folder = temporary_folder("widths");
+  for (const char* width : {"int32", "int64", "int128", "checked128", "double"}) {
+    CAPTURE(width);
+    Scene scene = random_gas(2, {std::string("lattice.width=") + width});
+    auto engine = make_engine(scene);
+    engine->advance(5);
+    const std::string path = folder + "/state_" + width + ".h5";
+    write_snapshot(path, engine->export_state(), metadata_of(scene, *engine));
+    Snapshot snapshot = read_snapshot(path);
+    CHECK(snapshot.metadata.state_hash == hex64(engine->state_hash()));
+    CHECK(hex64(hash_state(snapshot.state)) == hex64(engine->state_hash()));
+    CHECK(snapshot.state.steps == 5);
+    auto restored = engine_from(snapshot);
+    CHECK(restored->state_hash() == engine->state_hash());
+    CHECK(restored->steps_done() == 5);
+    CHECK(restored->time() == doctest::Approx(engine->time()));
+  }
+  std::filesystem::remove_all(folder);
+}
+
+TEST_CASE("N steps, snapshot, restart, M steps equals N + M steps uninterrupted") {
+  const std::string folder = temporary_folder("restart");
+  Scene scene = case_scene("dam_break_coarse");
+  auto straight = make_engine(scene);
+  straight->advance(500);
+  auto first = make_engine(scene);
+  first->advance(200);
+  write_snapshot(folder + "/at200.h5", first->export_state(), metadata_of(scene, *first));
+  auto second = engine_from(read_snapshot(folder + "/at200.h5"));
+  second->advance(300);
+  CHECK(second->state_hash() == straight->state_hash());
+  CHECK(second->steps_done() == 500);
+  std::filesystem::remove_all(folder);
+}
+
+TEST_CASE("a roundtrip started from a snapshot recovers the state the forward run started from") {
+  const std::string folder = temporary_folder("reverse");
+  Scene scene = case_scene("dam_break_coarse");
+  auto forward = make_engine(scene);
+  const std::uint64_t start = forward->state_hash();
+  forward->advance(400);
+  write_snapshot(folder + "/last.h5", forward->export_state(), metadata_of(scene, *forward));
+  auto back = engine_from(read_snapshot(folder + "/last.h5"));
+  back->flip_momenta();
+  back->advance(400);
+  back->flip_momenta();
+  CHECK(back->state_hash() == start);
+  CHECK(back->time() == doctest::Approx(0.0).epsilon(1e-12));
+  std::filesystem::remove_all(folder);
+}
+
+TEST_CASE("truncated, corrupted or foreign files are refused with a clear error") {
+  const std::string folder = temporary_folder("corrupt");
+  Scene scene = case_scene("dam_break_coarse");
+  auto engine = make_engine(scene);
+  const std::string good = folder + "/good.h5";
+  write_snapshot(good, engine->export_state(), metadata_of(scene, *engine));
+  std::string bytes;
+  {
+    std::ifstream in(good, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  auto write = [&](const std::string& name, const std::string& content) {
+    std::ofstream out(folder + "/" + name, std::ios::binary);
+    out << content;
+    return folder + "/" + name;
+  };
+  auto refused = [](const std::string& path) {
+    try {
+      read_snapshot(path);
+    } catch (const InputError& error) {
+      std::string message = error.what();
+      CHECK(message.rfind(path + ": ", 0) == 0);
+      CHECK(message.find('\n') == std::string::npos);
+      return true;
+    }
+    return false;
+  };
+  CHECK(refused(write("half.h5", bytes.substr(0, bytes.size() / 2))));
+  CHECK(refused(write("tiny.h5", bytes.substr(0, 100))));
+  CHECK(refused(write("empty.h5", "")));
+  CHECK(refused(write("text.h5", "[scene]\nname = \"not a snapshot\"\n")));
+  CHECK(refused(folder + "/missing.h5"));
+  // Flip bits inside the raw data region: the recomputed state hash differs
+  // (or HDF5 itself notices).
+  int refused_count = 0;
+  for (std::size_t at = 0; at < bytes.size(); at += bytes.size() / 64) {
+    std::string damaged = bytes;
+    damaged[at] = static_cast<char>(damaged[at] ^ 0x5a);
+    const std::string path = write("damaged.h5", damaged);
+    try {
+      Snapshot s = read_snapshot(path);
+      // Some bytes are padding or viewing fields; the integer state must then be intact.
+      CHECK(hex64(hash_state(s.state)) == hex64(engine->state_hash()));
+    } catch (const InputError&) {
+      ++refused_count;
+    }
+  }
+  CHECK(refused_count > 0);
+  std::filesystem::remove_all(folder);
+}
+
+} // TEST_SUITE
