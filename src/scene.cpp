@@ -181,6 +181,12 @@ Scene read_scene(const toml::table& document, const std::string& source) {
     if (!(scene.eos.gamma > 1.0)) material.fail("gamma", "must be greater than 1");
     scene.pressure = material.number("pressure", 1.0e5);
     check_positive(material, "pressure", scene.pressure);
+  }
+  if (scene.eos.type != EosType::liquid) {
+    scene.gas_constant = material.number("gas_constant", 287.05);
+    check_positive(material, "gas_constant", scene.gas_constant);
+    scene.reference_pressure = material.number("reference_pressure", 1.0e5);
+    check_positive(material, "reference_pressure", scene.reference_pressure);
   } else {
     scene.eos.sound_speed = material.number("sound_speed", 0.0);
     check_positive(material, "sound_speed", scene.eos.sound_speed);

@@ -14,6 +14,9 @@ target_compile_definitions(revsph_tests PRIVATE REVSPH_CASES_DIR="${CMAKE_SOURCE
 # the two cores run suites side by side.
 foreach(suite lattice kernels scene reversibility conservation snapshot fuzz)
   add_test(NAME ${suite} COMMAND revsph_tests --test-suite=${suite})
+  # ctest -j 2 runs two suites at once: one thread each, no oversubscription.
+  # The thread-count test sets 1 and 2 threads itself.
+  set_tests_properties(${suite} PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1)
 endforeach()
 
 add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:revsph> ${CMAKE_SOURCE_DIR}/cases)

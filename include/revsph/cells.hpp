@@ -20,10 +20,12 @@ struct CellGrid {
   std::array<bool, Dim> periodic{};
   std::vector<std::uint32_t> start;        // first sorted slot of each cell, size cells + 1
   static constexpr int stencil = Dim == 2 ? 9 : 27;
-  // The neighbour cells of a cell as runs of consecutive cells, each with
-  // the periodic shift (multiples of the extent, lattice units) that turns
-  // q_b into its image nearest the cell. Runs along axis 0 are merged, so a
-  // 2D interior cell has 3 runs of 3 cells.
+  // The forward half of a cell's neighbours (stencil offsets after the
+  // centre in linear order: (+1,0), (-1..+1,+1) in 2D), as runs of
+  // consecutive cells, each with the periodic shift (multiples of the
+  // extent, lattice units) that turns q_b into its image nearest the cell.
+  // Every pair of neighbouring cells appears once: in 2D an interior cell
+  // has 2 runs, of 1 and 3 cells.
   struct Run {
     std::int32_t first_cell = 0;
     std::int32_t end_cell = 0; // one past the last
@@ -31,6 +33,11 @@ struct CellGrid {
   };
   std::vector<Run> runs;                 // stencil slots per cell
   std::vector<std::uint8_t> run_count;   // runs used per cell
+  // Slabs of whole layers along the last axis, balanced by particle count,
+  // for the threads: a cell writes to its own layer and the next, so slabs
+  // of the same parity never touch the same particle.
+  std::vector<std::int64_t> slab_first_cell; // size slabs + 1
+  std::int64_t cells_per_layer() const { return cells() / count[Dim - 1]; }
 
   std::int64_t cells() const {
     std::int64_t total = 1;
@@ -61,7 +68,7 @@ struct CellGrid {
         index[axis] = rest % count[axis];
         rest /= count[axis];
       }
-      for (int k = 0; k < stencil; ++k) {
+      for (int k = stencil / 2 + 1; k < stencil; ++k) {
         int code = k;
         std::int64_t linear = 0, stride = 1;
         bool inside = true;
@@ -95,6 +102,31 @@ struct CellGrid {
         }
       }
     }
+  }
+
+  // Splits the layers into 2 * threads slabs of about equal particle
+  // counts; one slab (no threading) when there are too few layers.
+  void plan_slabs(int threads) {
+    const std::int64_t layers = count[Dim - 1];
+    const std::int64_t per_layer = cells_per_layer();
+    std::int64_t slabs = 2 * static_cast<std::int64_t>(threads);
+    slab_first_cell.clear();
+    slab_first_cell.push_back(0);
+    if (threads <= 1 || layers < slabs) {
+      slab_first_cell.push_back(cells());
+      return;
+    }
+    const double total = start.back();
+    std::int64_t previous = 0;
+    for (std::int64_t s = 1; s < slabs; ++s) {
+      const double target = total * static_cast<double>(s) / static_cast<double>(slabs);
+      // At least one layer per slab, leaving one for every slab after.
+      std::int64_t layer = previous + 1;
+      while (layer < layers - (slabs - s) && start[layer * per_layer] < target) ++layer;
+      slab_first_cell.push_back(layer * per_layer);
+      previous = layer;
+    }
+    slab_first_cell.push_back(cells());
   }
 
   // Cell of a lattice coordinate q in [0, extent): floor(q * count / extent),

@@ -62,6 +62,8 @@ struct StateRecord {
   std::array<std::vector<double>, 3> v;
   std::vector<double> density;  // kg/m^3
   std::vector<double> pressure; // Pa
+  std::vector<double> temperature;           // K, gas scenes only (else empty)
+  std::vector<double> potential_temperature; // K, gas scenes only
   std::size_t size() const { return id.size(); }
 };
 

@@ -56,6 +56,8 @@ struct Scene {
   Eos eos;
   double density = 1000.0;  // kg/m^3, reference (liquid) or initial (gas)
   double pressure = 0.0;    // Pa, initial gas pressure (ideal gas: K = P / rho^gamma)
+  double gas_constant = 287.05;          // J/(kg K), specific; gas scenes report T = P / (rho R)
+  double reference_pressure = 1.0e5;     // Pa, p0 of the potential temperature theta = T (p0/P)^(R/cp)
 
   // [gravity]
   Vector3 gravity{0, 0, 0}; // m/s^2

@@ -17,6 +17,7 @@
 
 #include <boost/multiprecision/cpp_int.hpp>
 #include <csignal>
+#include <omp.h>
 #include <cstring>
 #include <sstream>
 
@@ -221,10 +222,7 @@ void Simulation<Dim, Number>::sort_by_cell() {
   std::copy(grid_.start.begin(), grid_.start.end() - 1, cell_fill_.begin());
   for (std::size_t slot = 0; slot < count; ++slot) order_[cell_fill_[cell_of_slot_[slot]]++] = static_cast<std::uint32_t>(slot);
   particles_.permute(order_, scratch_);
-  // cell_of_slot_ now follows the new order.
-  for (std::size_t cell = 0; cell + 1 < grid_.start.size(); ++cell) {
-    for (std::uint32_t slot = grid_.start[cell]; slot < grid_.start[cell + 1]; ++slot) cell_of_slot_[slot] = static_cast<std::int64_t>(cell);
-  }
+  grid_.plan_slabs(omp_get_max_threads());
 }
 
 template <int Dim, class Number>
@@ -232,12 +230,10 @@ void Simulation<Dim, Number>::compute_density() {
   const std::size_t count = particles_.size();
   const double inverse_quantum = 1.0 / density_quantum_;
   with_kernel([&](const auto& kernel) {
+    DensitySummation<std::decay_t<decltype(kernel)>> term{kernel, particles_.mass.data(), inverse_quantum, density_count_.data()};
 #pragma omp parallel for schedule(static)
-    for (std::size_t a = 0; a < count; ++a) {
-      DensitySummation<std::decay_t<decltype(kernel)>> term{kernel, particles_.mass.data(), inverse_quantum};
-      for_each_neighbour(particles_, grid_, geometry_, a, cell_of_slot_[a], term);
-      density_count_[a] = term.sum;
-    }
+    for (std::size_t a = 0; a < count; ++a) term.self(static_cast<std::uint32_t>(a));
+    for_each_pair(particles_, grid_, geometry_, term);
   });
 }
 
@@ -257,26 +253,28 @@ void Simulation<Dim, Number>::compute_pressure() {
 template <int Dim, class Number>
 void Simulation<Dim, Number>::compute_impulses() {
   const std::size_t count = particles_.size();
+  for (int axis = 0; axis < Dim; ++axis) std::fill(impulse_[axis].begin(), impulse_[axis].end(), Number(0));
   with_kernel([&](const auto& kernel) {
     using Kernel = std::decay_t<decltype(kernel)>;
-#pragma omp parallel for schedule(static)
-    for (std::size_t a = 0; a < count; ++a) {
-      if (particles_.kind[a] != Kind::fluid) continue;
-      PressureImpulse<Kernel, Number, Dim> term{kernel, particles_.mass.data(), pressure_factor_.data(),
-                                                particles_.mass[a], pressure_factor_[a], impulse_scale_};
-      for_each_neighbour(particles_, grid_, geometry_, a, cell_of_slot_[a], term);
-      // Gravity: a constant impulse per particle, m g dt/2 rounded once.
-      for (int axis = 0; axis < Dim; ++axis) {
-        if (gravity_[axis] == 0.0) continue;
-        Number impulse{};
-        term.fits &= Traits::from_real(particles_.mass[a] * gravity_[axis] * impulse_scale_, impulse);
-        term.fits &= Traits::add(term.sum[axis], impulse, term.sum[axis]);
-      }
-      if (!term.finite) failure_.record(particles_.id[a], "non-finite force");
-      else if (!term.fits) failure_.record(particles_.id[a], "lattice overflow in the impulse");
-      for (int axis = 0; axis < Dim; ++axis) impulse_[axis][a] = term.sum[axis];
-    }
+    std::array<Number*, Dim> impulse;
+    for (int axis = 0; axis < Dim; ++axis) impulse[axis] = impulse_[axis].data();
+    PressureImpulse<Kernel, Number, Dim> term{kernel, particles_.mass.data(), pressure_factor_.data(), particles_.kind.data(),
+                                              particles_.id.data(), impulse_scale_, impulse, failure_};
+    for_each_pair(particles_, grid_, geometry_, term);
   });
+  // Gravity: a constant impulse per particle, m g dt/2 rounded once.
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < count; ++a) {
+    if (particles_.kind[a] != Kind::fluid) continue;
+    for (int axis = 0; axis < Dim; ++axis) {
+      if (gravity_[axis] == 0.0) continue;
+      Number impulse{};
+      if (!Traits::from_real(particles_.mass[a] * gravity_[axis] * impulse_scale_, impulse) ||
+          !Traits::add(impulse_[axis][a], impulse, impulse_[axis][a])) {
+        failure_.record(particles_.id[a], "lattice overflow in the impulse");
+      }
+    }
+  }
   failure_.raise_if_failed(steps_);
 }
 
@@ -529,6 +527,14 @@ StateRecord Simulation<Dim, Number>::export_state() {
       record.momentum_real[axis].resize(count);
     }
   }
+  const bool gas = eos_.type != EosType::liquid;
+  if (gas) {
+    record.temperature.resize(count);
+    record.potential_temperature.resize(count);
+  }
+  // theta = T (p0/P)^(R/cp), cp = R gamma / (gamma - 1); isothermal: gamma -> 1 limit not defined, use 1.4.
+  const double gamma = eos_.type == EosType::ideal_gas ? eos_.gamma : 1.4;
+  const double kappa = (gamma - 1.0) / gamma;
   for (std::size_t id = 0; id < count; ++id) {
     const std::uint32_t a = slot[id];
     record.id[id] = particles_.id[a];
@@ -538,6 +544,11 @@ StateRecord Simulation<Dim, Number>::export_state() {
     const double rho = static_cast<double>(density_count_[a]) * density_quantum_;
     record.density[id] = rho;
     record.pressure[id] = pressure_of(a, rho);
+    if (gas) {
+      record.temperature[id] = record.pressure[id] / (rho * scene_.gas_constant);
+      record.potential_temperature[id] =
+          record.temperature[id] * math::power(scene_.reference_pressure / record.pressure[id], kappa);
+    }
     for (int axis = 0; axis < Dim; ++axis) {
       const Number& q = particles_.position[axis][a];
       const Number& p = particles_.momentum[axis][a];

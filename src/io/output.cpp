@@ -109,7 +109,12 @@ void RunOutput::write_series() const {
         << "    <Attribute Name=\"v\" AttributeType=\"Vector\" Center=\"Node\">\n"
         << "     <DataItem Dimensions=\"" << n << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << entry.file
         << ":/fields/v</DataItem>\n    </Attribute>\n";
-    for (const char* scalar : {"speed", "rho", "P", "kind"}) {
+    std::vector<const char*> scalars = {"speed", "rho", "P", "kind"};
+    if (scene_.eos.type != EosType::liquid) {
+      scalars.push_back("T");
+      scalars.push_back("theta");
+    }
+    for (const char* scalar : scalars) {
       xml << "    <Attribute Name=\"" << scalar << "\" AttributeType=\"Scalar\" Center=\"Node\">\n"
           << "     <DataItem Dimensions=\"" << n << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << entry.file
           << ":/fields/" << scalar << "</DataItem>\n    </Attribute>\n";

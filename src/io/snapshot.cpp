@@ -194,6 +194,10 @@ void write_contents(hid_t file, const StateRecord& state, const SnapshotMetadata
   dataset(fields, "speed", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, speed, n, 1, "m/s");
   dataset(fields, "rho", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, state.density, n, 1, "kg/m^3");
   dataset(fields, "P", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, state.pressure, n, 1, "Pa");
+  if (!state.temperature.empty()) {
+    dataset(fields, "T", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, state.temperature, n, 1, "K");
+    dataset(fields, "theta", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, state.potential_temperature, n, 1, "K");
+  }
   std::vector<double> kind_field(state.kind.begin(), state.kind.end());
   dataset(fields, "kind", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, kind_field, n, 1, "0 fluid, 1 wall");
 }
