@@ -43,6 +43,7 @@ add_library(revsph_core
   src/engine_2d.cpp
   src/engine_3d.cpp
   src/json.cpp
+  src/integrator.cpp
   src/io/snapshot.cpp
   src/io/picture.cpp
   src/io/output.cpp

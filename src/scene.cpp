@@ -227,6 +227,10 @@ Scene read_scene(const toml::table& document, const std::string& source) {
   scene.steps = time.integer("steps", 1000);
   if (scene.steps < 0) time.fail("steps", "must not be negative");
   scene.check_stability = time.boolean("check_stability", true);
+  std::string integrator_text = time.text("integrator", "leapfrog");
+  if (!parse_integrator(integrator_text, scene.integrator)) {
+    time.fail("integrator", "unknown integrator '" + integrator_text + "' (leapfrog, yoshida4, kahan_li6)");
+  }
   time.reject_unknown_keys();
 
   SectionReader initial = section("initial");

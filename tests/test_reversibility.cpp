@@ -82,6 +82,17 @@ TEST_CASE("the same scene in plain double does not come back: the lattice is wha
                                                          << report.max_position_difference << " m");
 }
 
+TEST_CASE("every integrator comes back exactly, walls included") {
+  for (const char* integrator : {"leapfrog", "yoshida4", "kahan_li6"}) {
+    CAPTURE(integrator);
+    auto engine = make_engine(case_scene("dam_break_coarse", {std::string("time.integrator=") + integrator}));
+    CompareReport report = roundtrip(*engine, 150);
+    CHECK(report.exact);
+    auto gas = make_engine(random_gas(2, {std::string("time.integrator=") + integrator, "lattice.width=int64"}));
+    CHECK(roundtrip(*gas, 20).exact);
+  }
+}
+
 TEST_CASE("1 and 2 threads give the same state hash") {
   const int saved = omp_get_max_threads();
   std::uint64_t hashes[2];

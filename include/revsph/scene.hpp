@@ -3,6 +3,7 @@
 #pragma once
 
 #include "revsph/eos.hpp"
+#include "revsph/integrator.hpp"
 #include "revsph/kernels.hpp"
 #include "revsph/lattice.hpp"
 
@@ -70,6 +71,7 @@ struct Scene {
   double courant = 0.1;   // dt = courant * R / c
   long long steps = 1000; // default step count for run and roundtrip
   bool check_stability = true; // refuse dt above stability_limit()
+  IntegratorType integrator = IntegratorType::leapfrog;
 
   // [initial]
   InitialVelocity initial_velocity = InitialVelocity::rest;

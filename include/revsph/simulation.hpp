@@ -7,6 +7,7 @@
 #include "revsph/cells.hpp"
 #include "revsph/engine.hpp"
 #include "revsph/failure.hpp"
+#include "revsph/integrator.hpp"
 #include "revsph/kernels.hpp"
 #include "revsph/neighbour_loop.hpp"
 #include "revsph/particles.hpp"
@@ -54,7 +55,10 @@ private:
   void compute_density();
   void compute_pressure();
   void compute_impulses();
-  void compute_forces(); // sort, density, pressure, impulses at the current q
+  // Sort, density, pressure, and impulses at the current q for a kick of
+  // `kick` dt (the first kick of a step unless told otherwise).
+  void compute_forces(double kick);
+  void compute_forces() { compute_forces(kick_scale_.front()); }
   // Walls push but never pull: a wall particle's liquid pressure is floored
   // at zero (and its internal energy with it), so fluid does not stick to
   // walls. Still a function of positions only.
@@ -66,7 +70,7 @@ private:
   template <class Body>
   void with_kernel(Body&& body) const;
   void kick();
-  void drift();
+  void drift(double fraction); // q += D(p) over fraction * dt
   std::vector<std::uint32_t> slots_by_id() const;
   void keep_last_good();
   void restore_last_good();
@@ -77,7 +81,9 @@ private:
   double dt_ = 0;
   double position_quantum_ = 1; // m per state unit
   double momentum_quantum_ = 1; // kg m/s per state unit
-  double impulse_scale_ = 0;    // (dt/2) / dp
+  double impulse_scale_ = 0;    // scale of the impulses computed last: (kick fraction of dt) dt / dp
+  std::vector<double> substep_;     // gamma_i, substep lengths in units of dt
+  std::vector<double> kick_scale_;  // kick lengths in units of dt (integrator.hpp)
   double drift_scale_ = 0;      // dt dp / dq, divided by the particle mass
   double density_quantum_ = 0;  // kg/m^3 per density count
   std::array<double, Dim> gravity_{};
@@ -121,7 +127,9 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
   } else {
     info_.irreversible_terms.push_back("plain double state (no lattice): rounding is not reversible");
   }
-  impulse_scale_ = 0.5 * dt_ / momentum_quantum_;
+  substep_ = substeps(scene.integrator);
+  kick_scale_ = kick_scales(scene.integrator);
+  impulse_scale_ = kick_scale_.front() * dt_ / momentum_quantum_;
   drift_scale_ = dt_ * momentum_quantum_ / position_quantum_;
   density_quantum_ = std::ldexp(1.0, static_cast<int>(std::floor(std::log2(scene.density))) - 40);
   for (int axis = 0; axis < Dim; ++axis) gravity_[axis] = scene.gravity[axis];
@@ -279,7 +287,8 @@ void Simulation<Dim, Number>::compute_impulses() {
 }
 
 template <int Dim, class Number>
-void Simulation<Dim, Number>::compute_forces() {
+void Simulation<Dim, Number>::compute_forces(double kick) {
+  impulse_scale_ = kick * dt_ / momentum_quantum_;
   sort_by_cell();
   compute_density();
   compute_pressure();
@@ -303,12 +312,13 @@ void Simulation<Dim, Number>::kick() {
 }
 
 template <int Dim, class Number>
-void Simulation<Dim, Number>::drift() {
+void Simulation<Dim, Number>::drift(double fraction) {
   const std::size_t count = particles_.size();
+  const double drift_scale = fraction * drift_scale_;
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < count; ++a) {
     if (particles_.kind[a] != Kind::fluid) continue;
-    const double scale = drift_scale_ / particles_.mass[a];
+    const double scale = drift_scale / particles_.mass[a];
     for (int axis = 0; axis < Dim; ++axis) {
       Number displacement{};
       Number& q = particles_.position[axis][a];
@@ -350,10 +360,16 @@ void Simulation<Dim, Number>::restore_last_good() {
 
 template <int Dim, class Number>
 void Simulation<Dim, Number>::step() {
+  // The impulses at hand are those for kick_scale_[0] at the current q.
   kick();
-  drift();
-  compute_forces();
-  kick();
+  const std::size_t stages = substep_.size();
+  for (std::size_t i = 0; i < stages; ++i) {
+    drift(substep_[i]);
+    compute_forces(kick_scale_[i + 1]);
+    kick();
+  }
+  // kick_scale_[stages] == kick_scale_[0]: the impulses stay valid for the
+  // next step's first kick.
 }
 
 template <int Dim, class Number>

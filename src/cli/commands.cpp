@@ -49,6 +49,7 @@ void add_common_json(JsonObject& json, const Session& session) {
       .add("lattice", width_name(info.lattice.width))
       .add("lattice_bits", static_cast<long long>(info.lattice.bits_available))
       .add("dt", info.dt)
+      .add("integrator", integrator_name(session.scene.integrator))
       .add("reversible", info.irreversible_terms.empty());
 }
 
@@ -364,8 +365,9 @@ int command_info(const CommonOptions& common) {
                 scene.dimension == 2 ? " per metre of depth" : "");
     std::printf("lattice %s: dq = 2^%d m, dp = 2^%d kg m/s\n  why: %s\n", width_name(info.lattice.width).c_str(),
                 info.lattice.quanta.position_exponent, info.lattice.quanta.momentum_exponent, info.lattice.reason.c_str());
-    std::printf("dt %.6g s (%s); %lld cells\n", info.dt, scene.dt > 0 ? "set by the scene" : "Courant estimate courant * R / c",
-                static_cast<long long>(info.cells));
+    std::printf("dt %.6g s (%s; stability estimate %.6g s); integrator %s (order %d); %lld cells\n", info.dt,
+                scene.dt > 0 ? "set by the scene" : "Courant estimate courant * R / c", scene.stability_limit(),
+                integrator_name(scene.integrator).c_str(), integrator_order(scene.integrator), static_cast<long long>(info.cells));
     if (info.irreversible_terms.empty()) {
       std::printf("reversible: yes (every kick depends on positions only, every drift is odd in momentum)\n");
     } else {
