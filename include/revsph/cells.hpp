@@ -47,14 +47,15 @@ struct CellGrid {
 
   // extent_quanta: box size in lattice units; support_quanta: support radius
   // in lattice units (rounded up).
+  // margin: one lattice unit on the lattice, 0 for the float reference.
   void build(const std::array<double, Dim>& extent_quanta, double support_quanta,
-             const std::array<bool, Dim>& periodic_axes) {
+             const std::array<bool, Dim>& periodic_axes, double margin) {
     for (int axis = 0; axis < Dim; ++axis) {
       periodic[axis] = periodic_axes[axis];
       extent[axis] = static_cast<int128>(extent_quanta[axis]);
       extent_real[axis] = extent_quanta[axis];
       // Slightly wider than R, so rounding of the cell index cannot drop a pair.
-      double n = std::floor(extent_quanta[axis] / (support_quanta * (1.0 + 1e-9) + 1.0));
+      double n = std::floor(extent_quanta[axis] / (support_quanta * (1.0 + 1e-9) + margin));
       count[axis] = std::max<std::int64_t>(1, static_cast<std::int64_t>(n));
     }
     const std::int64_t total = cells();

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <new>
 #include <vector>
 
 namespace revsph {
@@ -33,27 +34,27 @@ struct ParticleSet {
   }
 
   // Reorders every per-particle array by `order` (new slot -> old slot),
-  // through `scratch`, which is resized once and then reused.
-  void permute(const std::vector<std::uint32_t>& order, ParticleSet& scratch) {
-    scratch.resize(size());
-    const std::size_t count = size();
-    for (std::size_t slot = 0; slot < count; ++slot) {
-      const std::uint32_t old = order[slot];
-      for (int axis = 0; axis < Dim; ++axis) {
-        scratch.position[axis][slot] = position[axis][old];
-        scratch.momentum[axis][slot] = momentum[axis][old];
-      }
-      scratch.mass[slot] = mass[old];
-      scratch.constant[slot] = constant[old];
-      scratch.kind[slot] = kind[old];
-      scratch.id[slot] = id[old];
+  // one array at a time through `scratch` (bytes, grown once and reused),
+  // so the reorder costs one array's worth of memory, not a second set.
+  void permute(const std::vector<std::uint32_t>& order, std::vector<unsigned char>& scratch) {
+    for (int axis = 0; axis < Dim; ++axis) {
+      reorder(position[axis], order, scratch);
+      reorder(momentum[axis], order, scratch);
     }
-    std::swap(position, scratch.position);
-    std::swap(momentum, scratch.momentum);
-    std::swap(mass, scratch.mass);
-    std::swap(constant, scratch.constant);
-    std::swap(kind, scratch.kind);
-    std::swap(id, scratch.id);
+    reorder(mass, order, scratch);
+    reorder(constant, order, scratch);
+    reorder(kind, order, scratch);
+    reorder(id, order, scratch);
+  }
+
+private:
+  template <class T>
+  static void reorder(std::vector<T>& values, const std::vector<std::uint32_t>& order, std::vector<unsigned char>& scratch) {
+    const std::size_t count = values.size();
+    if (scratch.size() < count * sizeof(T)) scratch.resize(count * sizeof(T));
+    T* buffer = reinterpret_cast<T*>(scratch.data());
+    for (std::size_t slot = 0; slot < count; ++slot) new (buffer + slot) T(values[order[slot]]);
+    std::copy(buffer, buffer + count, values.begin());
   }
 };
 

@@ -92,10 +92,10 @@ private:
   Geometry<Dim, Number> geometry_;
   CellGrid<Dim> grid_;
   ParticleSet<Dim, Number> particles_;
-  ParticleSet<Dim, Number> scratch_;
+  std::vector<unsigned char> scratch_; // reorder buffer, one array's worth
   ParticleSet<Dim, Number> last_good_;
   std::vector<std::uint32_t> order_;
-  std::vector<std::int64_t> cell_of_slot_;
+  std::vector<std::int32_t> cell_of_slot_;
   std::vector<std::uint32_t> cell_fill_;
   std::vector<std::int64_t> density_count_;
   std::vector<double> pressure_factor_;
@@ -140,7 +140,9 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
   std::array<bool, Dim> periodic{};
   for (int axis = 0; axis < Dim; ++axis) {
     box_lower_[axis] = lower[axis];
-    extent_quanta[axis] = std::round((upper[axis] - lower[axis]) / position_quantum_);
+    // Lattice: a whole number of quanta. The float reference keeps metres.
+    extent_quanta[axis] = (upper[axis] - lower[axis]) / position_quantum_;
+    if constexpr (Traits::is_lattice) extent_quanta[axis] = std::round(extent_quanta[axis]);
     periodic[axis] = scene.periodic[axis];
     Traits::from_real(extent_quanta[axis], geometry_.extent[axis]);
     if constexpr (Traits::is_lattice) {
@@ -153,21 +155,22 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
   geometry_.position_quantum = position_quantum_;
   geometry_.support = scene.support_radius();
   geometry_.support_squared = geometry_.support * geometry_.support;
-  grid_.build(extent_quanta, geometry_.support / position_quantum_, periodic);
+  grid_.build(extent_quanta, geometry_.support / position_quantum_, periodic, Traits::is_lattice ? 1.0 : 0.0);
   info_.cells = grid_.cells();
 
-  // Particles onto the lattice.
-  InitialParticles initial = generate_particles(scene);
-  const std::size_t count = initial.size();
+  // Particles onto the lattice. The real-coordinate set is freed before the
+  // step buffers are allocated, to keep the peak memory down.
+  auto initial = std::make_unique<InitialParticles>(generate_particles(scene));
+  const std::size_t count = initial->size();
   particles_.resize(count);
   for (std::size_t i = 0; i < count; ++i) {
-    particles_.mass[i] = initial.mass[i];
-    particles_.kind[i] = initial.kind[i];
+    particles_.mass[i] = initial->mass[i];
+    particles_.kind[i] = initial->kind[i];
     particles_.id[i] = static_cast<std::int64_t>(i);
-    (initial.kind[i] == Kind::fluid ? info_.fluid_particles : info_.wall_particles)++;
+    (initial->kind[i] == Kind::fluid ? info_.fluid_particles : info_.wall_particles)++;
     for (int axis = 0; axis < Dim; ++axis) {
-      double q = (initial.position[i][axis] - box_lower_[axis]) / position_quantum_;
-      double p = initial.mass[i] * initial.velocity[i][axis] / momentum_quantum_;
+      double q = (initial->position[i][axis] - box_lower_[axis]) / position_quantum_;
+      double p = initial->mass[i] * initial->velocity[i][axis] / momentum_quantum_;
       if (!Traits::from_real(q, particles_.position[axis][i]) || !Traits::from_real(p, particles_.momentum[axis][i])) {
         throw InputError(scene.source_path + ": lattice: particle " + std::to_string(i) +
                          " does not fit the " + width_name(lattice.width) + " lattice");
@@ -175,6 +178,8 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
     }
   }
   info_.particle_mass = count ? particles_.mass[0] : 0.0;
+  std::vector<double> hydrostatic_by_id = std::move(initial->hydrostatic_pressure);
+  initial.reset();
 
   order_.resize(count);
   cell_of_slot_.resize(count);
@@ -182,7 +187,6 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
   density_count_.resize(count);
   pressure_factor_.resize(count);
   for (int axis = 0; axis < Dim; ++axis) impulse_[axis].assign(count, Number(0));
-  scratch_.resize(count);
   last_good_.resize(count);
 
   // Per-particle constants from the initial SPH density on the lattice, so
@@ -190,13 +194,11 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
   // walls included (the reference-density fix of Kincl & Pavelka 2023).
   sort_by_cell();
   compute_density();
-  std::vector<double> hydrostatic(count);
-  for (std::size_t slot = 0; slot < count; ++slot) hydrostatic[slot] = initial.hydrostatic_pressure[particles_.id[slot]];
   for (std::size_t slot = 0; slot < count; ++slot) {
     const double rho = static_cast<double>(density_count_[slot]) * density_quantum_;
     switch (eos_.type) {
     case EosType::liquid:
-      particles_.constant[slot] = rho - hydrostatic[slot] / (eos_.sound_speed * eos_.sound_speed);
+      particles_.constant[slot] = rho - hydrostatic_by_id[particles_.id[slot]] / (eos_.sound_speed * eos_.sound_speed);
       break;
     case EosType::ideal_gas:
       particles_.constant[slot] = scene.pressure / math::power(scene.density, eos_.gamma);
@@ -221,7 +223,7 @@ void Simulation<Dim, Number>::sort_by_cell() {
   for (std::size_t slot = 0; slot < count; ++slot) {
     std::array<Number, Dim> q;
     for (int axis = 0; axis < Dim; ++axis) q[axis] = particles_.position[axis][slot];
-    cell_of_slot_[slot] = grid_.cell_of(q);
+    cell_of_slot_[slot] = static_cast<std::int32_t>(grid_.cell_of(q));
   }
   // Stable counting sort by cell.
   std::fill(grid_.start.begin(), grid_.start.end(), 0u);

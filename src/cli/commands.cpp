@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <map>
 #include <omp.h>
+#include <sys/resource.h>
 
 namespace revsph::cli {
 
@@ -38,6 +39,13 @@ void describe(const Session& session) {
   if (session.restarted) std::printf("continuing from step %lld, t = %.6g s\n", session.engine->steps_done(), session.engine->time());
 }
 
+// Peak resident memory of the process so far, bytes.
+long long peak_rss_bytes() {
+  struct rusage usage {};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<long long>(usage.ru_maxrss) * 1024;
+}
+
 void add_common_json(JsonObject& json, const Session& session) {
   const EngineInfo& info = session.engine->info();
   json.add("case", session.scene.name)
@@ -50,6 +58,7 @@ void add_common_json(JsonObject& json, const Session& session) {
       .add("lattice_bits", static_cast<long long>(info.lattice.bits_available))
       .add("dt", info.dt)
       .add("integrator", integrator_name(session.scene.integrator))
+      .add("peak_rss_bytes", peak_rss_bytes())
       .add("reversible", info.irreversible_terms.empty());
 }
 
