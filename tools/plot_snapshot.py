@@ -1,8 +1,8 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Picture of a revsph snapshot: particles coloured by a field, with axes in
 metres and a labelled colour bar.
 
-    python3 tools/plot_snapshot.py SNAPSHOT.h5 [--field speed|rho|P|kind] [--out FILE.png]
+    /usr/bin/python3 tools/plot_snapshot.py SNAPSHOT.h5 [--field speed|rho|P|kind] [--out FILE.png]
 """
 import argparse
 import sys

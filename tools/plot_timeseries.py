@@ -1,8 +1,8 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Time series of a revsph run: energy components, max speed, total
 momentum and (for a roundtrip) the reversal error.
 
-    python3 tools/plot_timeseries.py CASE_timeseries.csv [--out FILE.png]
+    /usr/bin/python3 tools/plot_timeseries.py CASE_timeseries.csv [--out FILE.png]
 """
 import argparse
 import csv
