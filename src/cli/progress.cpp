@@ -14,7 +14,8 @@ void Progress::update(long long done) {
   if (terminal_) {
     if (now - last_draw_ < std::chrono::milliseconds(200) && done < total_) return;
   } else {
-    if (total_ < 100 || done < next_report_ || done >= total_) return;
+    // Quiet for runs that finish within a couple of seconds.
+    if (total_ < 100 || done < next_report_ || done >= total_ || now - start_ < std::chrono::seconds(2)) return;
     while (next_report_ <= done) next_report_ += std::max(1LL, total_ / 10);
   }
   last_draw_ = now;

@@ -1,6 +1,7 @@
 // Progress of a long command on stderr: on a terminal a live line (step,
 // simulated time, particle-steps/s, ETA) redrawn a few times a second;
-// otherwise a plain line about every 10% of the run.
+// otherwise a plain line about every 10% of the run (none in its first two
+// seconds, so short runs stay quiet).
 #pragma once
 
 #include "revsph/engine.hpp"
