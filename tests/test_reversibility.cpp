@@ -3,6 +3,8 @@
 #include <doctest/doctest.h>
 #include <omp.h>
 
+#include "revsph/failure.hpp"
+
 using namespace revsph;
 using namespace revsph::testing;
 
@@ -90,6 +92,35 @@ TEST_CASE("every integrator comes back exactly, walls included") {
     CHECK(report.exact);
     auto gas = make_engine(random_gas(2, {std::string("time.integrator=") + integrator, "lattice.width=int64"}));
     CHECK(roundtrip(*gas, 20).exact);
+  }
+}
+
+TEST_CASE("a failing step is undone exactly: the state is that at the start of the step") {
+  for (const char* integrator : {"leapfrog", "yoshida4"}) {
+    CAPTURE(integrator);
+    auto engine = make_engine(case_scene("dam_break_coarse", {"time.courant=0.8", "time.check_stability=false",
+                                                              std::string("time.integrator=") + integrator}));
+    bool failed = false;
+    for (int step = 0; step < 200 && !failed; ++step) {
+      const std::uint64_t before = engine->state_hash();
+      const long long steps_before = engine->steps_done();
+      try {
+        engine->advance(1);
+      } catch (const RunFailure& failure) {
+        failed = true;
+        const std::string text = std::string(integrator) + ": " + failure.what();
+        MESSAGE(text);
+        CHECK(engine->state_hash() == before);
+        CHECK(engine->steps_done() == steps_before);
+        CHECK(failure.step == steps_before);
+        // The engine is still usable: its cached impulses match the state.
+        auto clean = make_engine(case_scene("dam_break_coarse", {"time.courant=0.8", "time.check_stability=false",
+                                                                 std::string("time.integrator=") + integrator}));
+        clean->advance(steps_before);
+        CHECK(clean->state_hash() == before);
+      }
+    }
+    CHECK(failed); // 0.8 R/c is past the stability edge
   }
 }
 

@@ -69,11 +69,14 @@ private:
   }
   template <class Body>
   void with_kernel(Body&& body) const;
-  void kick();
-  void drift(double fraction); // q += D(p) over fraction * dt
+  // p += sign K; q += sign D(p) over fraction * dt. Forward (sign +1) is
+  // checked for the whole set first and then applied, so a failing
+  // sub-step changes nothing; sign -1 undoes one exactly.
+  void kick(int sign = 1);
+  void drift(double fraction, int sign = 1);
+  bool displacement(std::size_t a, int axis, double scale, Number& out) const;
+  void undo(int kicks_done, int drifts_done);
   std::vector<std::uint32_t> slots_by_id() const;
-  void keep_last_good();
-  void restore_last_good();
 
   Scene scene_;
   EngineInfo info_;
@@ -93,7 +96,6 @@ private:
   CellGrid<Dim> grid_;
   ParticleSet<Dim, Number> particles_;
   std::vector<unsigned char> scratch_; // reorder buffer, one array's worth
-  ParticleSet<Dim, Number> last_good_;
   std::vector<std::uint32_t> order_;
   std::vector<std::int32_t> cell_of_slot_;
   std::vector<std::uint32_t> cell_fill_;
@@ -187,7 +189,6 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
   density_count_.resize(count);
   pressure_factor_.resize(count);
   for (int axis = 0; axis < Dim; ++axis) impulse_[axis].assign(count, Number(0));
-  last_good_.resize(count);
 
   // Per-particle constants from the initial SPH density on the lattice, so
   // the start state has the intended pressure everywhere, free surfaces and
@@ -299,76 +300,115 @@ void Simulation<Dim, Number>::compute_forces(double kick) {
 }
 
 template <int Dim, class Number>
-void Simulation<Dim, Number>::kick() {
+void Simulation<Dim, Number>::kick(int sign) {
   const std::size_t count = particles_.size();
+  if (sign > 0) {
+    // Check every particle before changing any: a failing kick changes nothing.
+#pragma omp parallel for schedule(static)
+    for (std::size_t a = 0; a < count; ++a) {
+      if (particles_.kind[a] != Kind::fluid) continue;
+      for (int axis = 0; axis < Dim; ++axis) {
+        Number result{};
+        if (!Traits::add(particles_.momentum[axis][a], impulse_[axis][a], result)) {
+          failure_.record(particles_.id[a], "lattice overflow in the momentum");
+        }
+      }
+    }
+    failure_.raise_if_failed(steps_);
+  }
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < count; ++a) {
     if (particles_.kind[a] != Kind::fluid) continue;
     for (int axis = 0; axis < Dim; ++axis) {
-      if (!Traits::add(particles_.momentum[axis][a], impulse_[axis][a], particles_.momentum[axis][a])) {
-        failure_.record(particles_.id[a], "lattice overflow in the momentum");
-      }
+      Number& p = particles_.momentum[axis][a];
+      if (sign > 0) Traits::add(p, impulse_[axis][a], p);
+      else Traits::sub(p, impulse_[axis][a], p); // restores a value that was there
     }
   }
-  failure_.raise_if_failed(steps_);
 }
 
 template <int Dim, class Number>
-void Simulation<Dim, Number>::drift(double fraction) {
+bool Simulation<Dim, Number>::displacement(std::size_t a, int axis, double scale, Number& out) const {
+  return Traits::from_real(Traits::to_double(particles_.momentum[axis][a]) * scale, out);
+}
+
+template <int Dim, class Number>
+void Simulation<Dim, Number>::drift(double fraction, int sign) {
   const std::size_t count = particles_.size();
   const double drift_scale = fraction * drift_scale_;
+  if (sign > 0) {
+    // Check every particle before moving any: a failing drift moves nothing.
+#pragma omp parallel for schedule(static)
+    for (std::size_t a = 0; a < count; ++a) {
+      if (particles_.kind[a] != Kind::fluid) continue;
+      const double scale = drift_scale / particles_.mass[a];
+      for (int axis = 0; axis < Dim; ++axis) {
+        Number d{}, q{};
+        if (!displacement(a, axis, scale, d) || !Traits::add(particles_.position[axis][a], d, q)) {
+          failure_.record(particles_.id[a], "lattice overflow in the position");
+        } else if (!geometry_.periodic[axis] && (q < Number(0) || q >= geometry_.extent[axis])) {
+          failure_.record(particles_.id[a], "particle left the domain");
+        }
+      }
+    }
+    failure_.raise_if_failed(steps_);
+  }
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < count; ++a) {
     if (particles_.kind[a] != Kind::fluid) continue;
     const double scale = drift_scale / particles_.mass[a];
     for (int axis = 0; axis < Dim; ++axis) {
-      Number displacement{};
+      Number d{};
+      displacement(a, axis, scale, d);
       Number& q = particles_.position[axis][a];
-      if (!Traits::from_real(Traits::to_double(particles_.momentum[axis][a]) * scale, displacement) ||
-          !Traits::add(q, displacement, q)) {
-        failure_.record(particles_.id[a], "lattice overflow in the position");
-        continue;
-      }
+      if (sign > 0) q += d;
+      else q -= d;
+      // Periodic axes wrap in integers: modular addition, undone exactly.
       if (geometry_.periodic[axis]) {
         if (q >= geometry_.extent[axis]) q -= geometry_.extent[axis];
         else if (q < Number(0)) q += geometry_.extent[axis];
-      } else if (q < Number(0) || q >= geometry_.extent[axis]) {
-        failure_.record(particles_.id[a], "particle left the domain");
       }
     }
   }
-  failure_.raise_if_failed(steps_);
 }
 
 template <int Dim, class Number>
-void Simulation<Dim, Number>::keep_last_good() {
-  const std::size_t count = particles_.size();
-  for (int axis = 0; axis < Dim; ++axis) {
-    std::copy(particles_.position[axis].begin(), particles_.position[axis].end(), last_good_.position[axis].begin());
-    std::copy(particles_.momentum[axis].begin(), particles_.momentum[axis].end(), last_good_.momentum[axis].begin());
+void Simulation<Dim, Number>::undo(int kicks_done, int drifts_done) {
+  // The step so far was K0 D0 K1 D1 ...; undo it from the end with exact
+  // inverses. A kick's impulses are recomputed at the positions it was
+  // made at, which undoing the later drifts has restored.
+  while (kicks_done > 0 || drifts_done > 0) {
+    if (kicks_done > drifts_done) {
+      --kicks_done;
+      compute_forces(kick_scale_[kicks_done]);
+      kick(-1);
+    } else {
+      --drifts_done;
+      drift(substep_[drifts_done], -1);
+    }
   }
-  std::copy(particles_.mass.begin(), particles_.mass.end(), last_good_.mass.begin());
-  std::copy(particles_.constant.begin(), particles_.constant.end(), last_good_.constant.begin());
-  std::copy(particles_.kind.begin(), particles_.kind.end(), last_good_.kind.begin());
-  std::copy(particles_.id.begin(), particles_.id.begin() + count, last_good_.id.begin());
-}
-
-template <int Dim, class Number>
-void Simulation<Dim, Number>::restore_last_good() {
-  std::swap(particles_, last_good_);
-  last_good_.resize(particles_.size());
-  forces_valid_ = false;
+  compute_forces();
 }
 
 template <int Dim, class Number>
 void Simulation<Dim, Number>::step() {
   // The impulses at hand are those for kick_scale_[0] at the current q.
-  kick();
-  const std::size_t stages = substep_.size();
-  for (std::size_t i = 0; i < stages; ++i) {
-    drift(substep_[i]);
-    compute_forces(kick_scale_[i + 1]);
+  int kicks_done = 0, drifts_done = 0;
+  try {
     kick();
+    ++kicks_done;
+    const int stages = static_cast<int>(substep_.size());
+    for (int i = 0; i < stages; ++i) {
+      drift(substep_[i]);
+      ++drifts_done;
+      compute_forces(kick_scale_[i + 1]);
+      kick();
+      ++kicks_done;
+    }
+  } catch (const RunFailure&) {
+    // Back to the state at the start of the step (the last good data).
+    undo(kicks_done, drifts_done);
+    throw;
   }
   // kick_scale_[stages] == kick_scale_[0]: the impulses stay valid for the
   // next step's first kick.
@@ -379,13 +419,7 @@ void Simulation<Dim, Number>::advance(long long steps, const ProgressCallback& p
   if (!forces_valid_) compute_forces();
   const long long report_every = std::max(1LL, steps / 100);
   for (long long done = 0; done < steps; ++done) {
-    keep_last_good();
-    try {
-      step();
-    } catch (const RunFailure&) {
-      restore_last_good();
-      throw;
-    }
+    step();
     ++steps_;
     signed_steps_ += direction_;
     if (progress && ((done + 1) % report_every == 0 || done + 1 == steps)) progress(done + 1);
