@@ -13,10 +13,9 @@ std::unique_ptr<Engine> make_engine(const Scene& scene) {
   const Vector3 upper = scene.box_upper();
   double extent = 0;
   for (int axis = 0; axis < scene.dimension; ++axis) extent = std::max(extent, upper[axis] - lower[axis]);
-  const double mass = scene.density * std::pow(scene.spacing, scene.dimension);
   LatticeChoice lattice;
   try {
-    lattice = choose_lattice(scene.lattice, extent, mass, mass);
+    lattice = choose_lattice(scene.lattice, extent, scene.min_particle_mass(), scene.max_particle_mass());
   } catch (const std::invalid_argument& error) {
     throw InputError(scene.source_path + ": lattice.width: " + error.what());
   }

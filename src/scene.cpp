@@ -63,8 +63,22 @@ bool Scene::has_walls() const {
   return false;
 }
 double Scene::signal_speed() const {
+  if (isothermal_atmosphere) return std::sqrt(eos.gamma * gas_constant * temperature);
   if (eos.type == EosType::ideal_gas) return std::sqrt(eos.gamma * pressure / density);
   return eos.sound_speed;
+}
+double Scene::scale_height() const { return gas_constant * temperature / std::fabs(gravity[dimension - 1]); }
+double Scene::atmosphere_density(double z) const { return density * std::exp(-z / scale_height()); }
+double Scene::atmosphere_pressure(double z) const { return atmosphere_density(z) * gas_constant * temperature; }
+double Scene::min_particle_mass() const {
+  const double volume = std::pow(spacing, dimension);
+  if (!isothermal_atmosphere) return density * volume;
+  return atmosphere_density(box_upper()[dimension - 1]) * volume;
+}
+double Scene::max_particle_mass() const {
+  const double volume = std::pow(spacing, dimension);
+  if (!isothermal_atmosphere) return density * volume;
+  return atmosphere_density(box_lower()[dimension - 1]) * volume;
 }
 double Scene::time_step() const {
   if (dt > 0) return dt;
@@ -247,6 +261,21 @@ Scene read_scene(const toml::table& document, const std::string& source) {
   if (scene.hydrostatic && scene.eos.type != EosType::liquid) initial.fail("hydrostatic", "only for the liquid equation of state");
   scene.jitter = initial.number("jitter", 0.0);
   if (scene.jitter < 0 || scene.jitter >= 0.5) initial.fail("jitter", "must be in [0, 0.5) particle spacings");
+  std::string stratification = initial.text("stratification", "none");
+  if (stratification == "isothermal") scene.isothermal_atmosphere = true;
+  else if (stratification != "none") initial.fail("stratification", "unknown stratification '" + stratification + "' (none, isothermal)");
+  scene.temperature = initial.number("temperature", 250.0);
+  check_positive(initial, "temperature", scene.temperature);
+  if (scene.isothermal_atmosphere) {
+    if (scene.eos.type != EosType::ideal_gas) initial.fail("stratification", "needs the ideal_gas equation of state");
+    bool vertical = scene.gravity[dim - 1] < 0;
+    for (int axis = 0; axis + 1 < dim; ++axis) vertical &= scene.gravity[axis] == 0;
+    if (!vertical) initial.fail("stratification", "needs gravity along the last axis, pointing down");
+  }
+  scene.relaxation_steps = initial.integer("relaxation_steps", 0);
+  if (scene.relaxation_steps < 0) initial.fail("relaxation_steps", "must not be negative");
+  scene.relaxation_damping = initial.number("relaxation_damping", 0.0);
+  if (scene.relaxation_damping < 0 || scene.relaxation_damping >= 1) initial.fail("relaxation_damping", "must be in [0, 1)");
   long long seed = initial.integer("seed", 1);
   if (seed < 0) initial.fail("seed", "must not be negative");
   scene.seed = static_cast<unsigned long long>(seed);

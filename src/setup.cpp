@@ -119,7 +119,14 @@ InitialParticles generate_particles(const Scene& scene) {
     }
     result.position.push_back(x);
     result.velocity.push_back(v);
-    result.mass.push_back(mass);
+    if (scene.isothermal_atmosphere) {
+      const double z = x[dim - 1];
+      const double rho = scene.atmosphere_density(z);
+      result.mass.push_back(rho * volume);
+      result.entropy.push_back(scene.atmosphere_pressure(z) / std::pow(rho, scene.eos.gamma));
+    } else {
+      result.mass.push_back(mass);
+    }
     result.kind.push_back(is_wall ? Kind::wall : Kind::fluid);
     result.hydrostatic_pressure.push_back(scene.hydrostatic ? hydrostatic_pressure(scene, x, margin) : 0.0);
   }

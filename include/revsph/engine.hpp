@@ -37,6 +37,7 @@ struct EngineInfo {
   double particle_mass = 0;  // kg (per metre of depth in 2D)
   std::int64_t cells = 0;
   std::vector<std::string> irreversible_terms; // empty when bit-reversible
+  std::vector<std::string> setup_steps;        // irreversible preparation before t = 0 (relaxation)
 };
 
 // The whole state of a run, in particle-id order, as snapshots hold it.
@@ -81,6 +82,9 @@ public:
   virtual std::vector<std::string> total_momentum() const = 0; // per axis, exact
   virtual EnergyReport energy() = 0;
   virtual double max_speed() const = 0; // m/s, fluid particles
+  // Largest fluid speed at any drift since the engine was made (after
+  // relaxation), m/s: the max_speed_run of the summaries.
+  virtual double max_speed_seen() const = 0;
   // Bounding box of the fluid particles, m, in box coordinates.
   virtual std::pair<Vector3, Vector3> fluid_bounds() const = 0;
   virtual void save_reference() = 0;

@@ -79,6 +79,16 @@ struct Scene {
   double velocity_amplitude = 0.0;   // m/s, Taylor-Green; random: each component uniform in +-amplitude
   bool hydrostatic = false;          // liquid: hydrostatic pressure in the blocks at t = 0
   double jitter = 0.0;               // fraction of spacing, uniform random offset
+  // Ideal gas only: an isothermal atmosphere at `temperature`, rho(z) =
+  // density exp(-z/H), H = R T / g, gravity along the last axis. Particles
+  // keep equal volume: mass rho(z) dr^dim and their own entropy constant
+  // K = P(z) / rho(z)^gamma, so a displaced parcel keeps its theta.
+  bool isothermal_atmosphere = false;
+  double temperature = 250.0;        // K
+  // Damped steps before t = 0 that bring the particles to the discrete
+  // equilibrium of the actual SPH forces (setup only; irreversible).
+  long long relaxation_steps = 0;
+  double relaxation_damping = 0.0;   // fraction of every momentum removed per relaxation step
   unsigned long long seed = 1;
 
   std::vector<FluidBlock> fluid;
@@ -97,6 +107,12 @@ struct Scene {
   Vector3 box_upper() const;
   double time_step() const; // dt, or the Courant estimate
   double signal_speed() const; // m/s, the sound speed (gas: sqrt(gamma P / rho))
+  double scale_height() const; // m, R T / g of the isothermal atmosphere
+  // Density and pressure of the isothermal atmosphere at height z (m).
+  double atmosphere_density(double z) const;
+  double atmosphere_pressure(double z) const;
+  double min_particle_mass() const;
+  double max_particle_mass() const;
   // The largest dt the scene's explicit step is expected to survive,
   // 0.5 R / c (flows here stay below Mach 0.3). Measured on dam_break_coarse: stable at
   // 0.6 R/c, particles escape within 25 steps at 0.7 R/c (docs/status.md).

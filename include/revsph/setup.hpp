@@ -16,6 +16,7 @@ struct InitialParticles {
   std::vector<double> mass;      // kg (per metre of depth in 2D)
   std::vector<Kind> kind;
   std::vector<double> hydrostatic_pressure; // Pa, 0 unless [initial] hydrostatic
+  std::vector<double> entropy;              // K_a of an isothermal atmosphere, else empty
   std::size_t size() const { return mass.size(); }
 };
 

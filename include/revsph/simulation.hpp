@@ -37,6 +37,7 @@ public:
   std::vector<std::string> total_momentum() const override;
   EnergyReport energy() override;
   double max_speed() const override;
+  double max_speed_seen() const override { return max_speed_seen_; }
   std::pair<Vector3, Vector3> fluid_bounds() const override;
   void save_reference() override;
   CompareReport compare_to_reference() const override;
@@ -109,6 +110,8 @@ private:
   long long signed_steps_ = 0;
   int direction_ = 1;
   volatile std::sig_atomic_t stop_ = 0;
+  double max_speed_seen_ = 0; // m/s
+  void relax(long long steps, double damping);
 
   std::array<std::vector<Number>, Dim> reference_position_;
   std::array<std::vector<Number>, Dim> reference_momentum_;
@@ -181,6 +184,7 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
   }
   info_.particle_mass = count ? particles_.mass[0] : 0.0;
   std::vector<double> hydrostatic_by_id = std::move(initial->hydrostatic_pressure);
+  std::vector<double> entropy_by_id = std::move(initial->entropy);
   initial.reset();
 
   order_.resize(count);
@@ -202,12 +206,39 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
       particles_.constant[slot] = rho - hydrostatic_by_id[particles_.id[slot]] / (eos_.sound_speed * eos_.sound_speed);
       break;
     case EosType::ideal_gas:
-      particles_.constant[slot] = scene.pressure / math::power(scene.density, eos_.gamma);
+      particles_.constant[slot] = entropy_by_id.empty() ? scene.pressure / math::power(scene.density, eos_.gamma)
+                                                        : entropy_by_id[particles_.id[slot]];
       break;
     case EosType::isothermal: particles_.constant[slot] = 0.0; break;
     }
   }
   compute_forces();
+  if (scene.relaxation_steps > 0) relax(scene.relaxation_steps, scene.relaxation_damping);
+}
+
+template <int Dim, class Number>
+void Simulation<Dim, Number>::relax(long long steps, double damping) {
+  // Damped steps: each removes `damping` of every momentum (rounded odd, in
+  // integers). Irreversible, so it is a setup step: the counters start
+  // again at 0 afterwards and info() lists it.
+  const std::size_t count = particles_.size();
+  for (long long n = 0; n < steps; ++n) {
+    step();
+    for (int axis = 0; axis < Dim; ++axis) {
+#pragma omp parallel for schedule(static)
+      for (std::size_t a = 0; a < count; ++a) {
+        Number& p = particles_.momentum[axis][a];
+        Traits::from_real(Traits::to_double(p) * (1.0 - damping), p);
+      }
+    }
+  }
+  std::ostringstream text;
+  text << "relaxation: " << steps << " damped steps (damping " << damping << " per step), max speed left "
+       << max_speed() << " m/s";
+  info_.setup_steps.push_back(text.str());
+  steps_ = 0;
+  signed_steps_ = 0;
+  max_speed_seen_ = 0;
 }
 
 template <int Dim, class Number>
@@ -338,10 +369,17 @@ void Simulation<Dim, Number>::drift(double fraction, int sign) {
   const double drift_scale = fraction * drift_scale_;
   if (sign > 0) {
     // Check every particle before moving any: a failing drift moves nothing.
-#pragma omp parallel for schedule(static)
+    double largest_squared = 0; // fastest speed^2 seen at this drift, (m/s)^2
+#pragma omp parallel for schedule(static) reduction(max : largest_squared)
     for (std::size_t a = 0; a < count; ++a) {
       if (particles_.kind[a] != Kind::fluid) continue;
       const double scale = drift_scale / particles_.mass[a];
+      double speed_squared = 0;
+      for (int axis = 0; axis < Dim; ++axis) {
+        const double v = Traits::to_double(particles_.momentum[axis][a]) * momentum_quantum_ / particles_.mass[a];
+        speed_squared += v * v;
+      }
+      largest_squared = std::max(largest_squared, speed_squared);
       for (int axis = 0; axis < Dim; ++axis) {
         Number d{}, q{};
         if (!displacement(a, axis, scale, d) || !Traits::add(particles_.position[axis][a], d, q)) {
@@ -352,6 +390,7 @@ void Simulation<Dim, Number>::drift(double fraction, int sign) {
       }
     }
     failure_.raise_if_failed(steps_);
+    max_speed_seen_ = std::max(max_speed_seen_, std::sqrt(largest_squared));
   }
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < count; ++a) {

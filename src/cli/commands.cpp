@@ -37,6 +37,7 @@ void describe(const Session& session) {
   std::printf("lattice %s: dq = 2^%d m, dp = 2^%d kg m/s; dt = %.6g s\n", width_name(info.lattice.width).c_str(),
               info.lattice.quanta.position_exponent, info.lattice.quanta.momentum_exponent, info.dt);
   if (session.restarted) std::printf("continuing from step %lld, t = %.6g s\n", session.engine->steps_done(), session.engine->time());
+  for (const auto& note : info.setup_steps) std::printf("setup before t = 0: %s\n", note.c_str());
 }
 
 // Peak resident memory of the process so far, bytes.
@@ -248,6 +249,7 @@ int command_run(const CommonOptions& common, const RunOptions& options) {
           .add("energy_initial", energy_initial.total())
           .add("energy_final", energy_final.total())
           .add("max_speed", engine.max_speed())
+          .add("max_speed_run", engine.max_speed_seen())
           .add("wall_seconds", timing.seconds)
           .add("particle_steps_per_second", rate)
           .add("fluid_particle_steps_per_second", timing.particle_steps_per_second(engine, true))
@@ -377,6 +379,7 @@ int command_info(const CommonOptions& common) {
     std::printf("dt %.6g s (%s; stability estimate %.6g s); integrator %s (order %d); %lld cells\n", info.dt,
                 scene.dt > 0 ? "set by the scene" : "Courant estimate courant * R / c", scene.stability_limit(),
                 integrator_name(scene.integrator).c_str(), integrator_order(scene.integrator), static_cast<long long>(info.cells));
+    for (const auto& note : info.setup_steps) std::printf("setup before t = 0 (not part of the run): %s\n", note.c_str());
     if (info.irreversible_terms.empty()) {
       std::printf("reversible: yes (every kick depends on positions only, every drift is odd in momentum)\n");
     } else {

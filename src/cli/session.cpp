@@ -42,6 +42,7 @@ Session open_session(const CommonOptions& common, bool with_output) {
     std::vector<std::string> overrides = lines_of(snapshot.metadata.scene_overrides);
     overrides.insert(overrides.end(), common.overrides.begin(), common.overrides.end());
     session.scene = parse_scene_text(snapshot.metadata.scene_toml, snapshot.metadata.scene_source, overrides);
+    session.scene.relaxation_steps = 0; // the snapshot holds the relaxed state already
     session.restarted = true;
   } else if (common.case_path.empty()) {
     session.scene = parse_scene_text(default_scene_text(), "<embedded dam_break_coarse>", common.overrides);
