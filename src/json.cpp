@@ -69,10 +69,4 @@ JsonObject& JsonObject::add(const std::string& name, const std::vector<std::stri
   return *this;
 }
 
-JsonObject& JsonObject::add_raw(const std::string& name, const std::string& json) {
-  key(name);
-  body_ += json;
-  return *this;
-}
-
 } // namespace revsph

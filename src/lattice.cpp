@@ -26,6 +26,17 @@ bool parse_width(const std::string& text, Width& width) {
   return false;
 }
 
+std::string decimal(int128 value) {
+  const bool negative = value < 0;
+  std::string digits;
+  do {
+    const int digit = static_cast<int>(value % 10);
+    digits.insert(digits.begin(), static_cast<char>('0' + (digit < 0 ? -digit : digit)));
+    value /= 10;
+  } while (value != 0);
+  return negative ? "-" + digits : digits;
+}
+
 int width_bits(Width width) {
   switch (width) {
   case Width::int32: return 32;

@@ -75,6 +75,13 @@ TEST_CASE("the checked 128-bit mode agrees with native __int128 on the two's-com
   }
 }
 
+TEST_CASE("128-bit integers print in decimal") {
+  CHECK(decimal(0) == "0");
+  CHECK(decimal(-42) == "-42");
+  CHECK(decimal(static_cast<int128>(1) << 100) == "1267650600228229401496703205376");
+  CHECK(decimal(-(static_cast<int128>(1) << 127)) == "-170141183460469231731687303715884105728");
+}
+
 TEST_CASE("width choice: the narrowest width that fits, and a forced narrow width is refused with the bits") {
   LatticeRequest request;
   request.position_resolution = 1e-6;

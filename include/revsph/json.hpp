@@ -15,7 +15,6 @@ public:
   JsonObject& add(const std::string& key, long long value);
   JsonObject& add(const std::string& key, bool value);
   JsonObject& add(const std::string& key, const std::vector<std::string>& values); // array of strings
-  JsonObject& add_raw(const std::string& key, const std::string& json);
   std::string text() const { return "{" + body_ + "}"; }
 
 private:

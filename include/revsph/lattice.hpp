@@ -194,4 +194,8 @@ LatticeChoice choose_lattice(const LatticeRequest& request, double extent, doubl
 
 int width_bits(Width width);
 
+// Decimal text of a non-negative 128-bit integer (no standard formatter
+// handles __int128).
+std::string decimal(int128 value);
+
 } // namespace revsph

@@ -743,14 +743,7 @@ CompareReport Simulation<Dim, Number>::compare_to_reference() const {
   report.exact = report.particles_differing == 0;
   report.max_position_difference = largest_real;
   if constexpr (Traits::is_lattice) {
-    // int128 to decimal text.
-    std::string digits;
-    int128 value = largest;
-    do {
-      digits.insert(digits.begin(), static_cast<char>('0' + static_cast<int>(value % 10)));
-      value /= 10;
-    } while (value > 0);
-    report.max_lattice_difference = digits;
+    report.max_lattice_difference = decimal(largest);
   } else {
     std::ostringstream text;
     text.precision(6);

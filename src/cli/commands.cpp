@@ -83,7 +83,6 @@ struct ReversalCheck {
   std::map<long long, std::array<std::vector<double>, 3>> positions; // by signed step, metres
   bool recording = true;
   bool enabled = true;
-  long long measure(const StateRecord& state, double position_quantum, double& metres) const;
 };
 
 std::array<std::vector<double>, 3> positions_of(const StateRecord& state, double position_quantum) {
@@ -442,11 +441,7 @@ int command_diff(const std::string& first, const std::string& second, bool json_
     }
     std::string largest_text;
     if (lattice) {
-      int128 value = largest;
-      do {
-        largest_text.insert(largest_text.begin(), static_cast<char>('0' + static_cast<int>(value % 10)));
-        value /= 10;
-      } while (value > 0);
+      largest_text = decimal(largest);
     } else {
       largest_text = std::to_string(largest_real) + " m";
     }
