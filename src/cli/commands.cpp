@@ -123,7 +123,9 @@ bool drive(Session& session, long long steps, const std::string& label, long lon
     if (at_snapshot && output.enabled()) {
       if (done < steps) output.snapshot(engine);
       if (reversal && reversal->enabled) {
-        StateRecord state = engine.export_state();
+        // The snapshot just written already holds the state; export only at the leg's end.
+        const StateRecord exported = done < steps ? StateRecord{} : engine.export_state();
+        const StateRecord& state = done < steps ? output.last_state() : exported;
         if (reversal->recording) {
           reversal->positions[state.signed_steps] = positions_of(state, dq);
         } else if (auto found = reversal->positions.find(state.signed_steps); found != reversal->positions.end()) {
@@ -280,8 +282,9 @@ int command_roundtrip(const CommonOptions& common, const RunOptions& options) {
     reversal.enabled = engine.info().fluid_particles + engine.info().wall_particles <= 200000;
     if (!session.restarted) session.output->snapshot(engine);
     if (session.output->enabled() && reversal.enabled) {
-      reversal.positions[engine.export_state().signed_steps] =
-          positions_of(engine.export_state(), std::ldexp(1.0, engine.info().lattice.quanta.position_exponent));
+      const StateRecord start = engine.export_state();
+      reversal.positions[start.signed_steps] =
+          positions_of(start, std::ldexp(1.0, engine.info().lattice.quanta.position_exponent));
     }
     session.output->sample(engine);
     Timing timing;
@@ -298,7 +301,7 @@ int command_roundtrip(const CommonOptions& common, const RunOptions& options) {
       energy_turn = engine.energy();
       if (session.output->enabled()) {
         turn_snapshot = session.output->snapshot(engine, "turn");
-        picture = session.output->picture(engine.export_state());
+        picture = session.output->picture(session.output->last_state());
       }
       reversal.recording = false;
       if (!backward_first) engine.flip_momenta();
@@ -326,9 +329,10 @@ int command_roundtrip(const CommonOptions& common, const RunOptions& options) {
       std::printf("exact: every integer of the state is back (%lld particles)\n",
                   static_cast<long long>(engine.info().fluid_particles + engine.info().wall_particles));
     } else {
-      std::printf("NOT exact: %lld particles differ, largest difference %s (lattice units), %.3g m in position\n",
+      const bool lattice = engine.info().lattice.width != Width::float64;
+      std::printf("NOT exact: %lld particles differ, largest difference %s%s, %.3g m in position\n",
                   static_cast<long long>(comparison.particles_differing), comparison.max_lattice_difference.c_str(),
-                  comparison.max_position_difference);
+                  lattice ? " (lattice units)" : "", comparison.max_position_difference);
     }
     for (const auto& term : engine.info().irreversible_terms) std::printf("irreversible: %s\n", term.c_str());
     print_outputs(session, picture);

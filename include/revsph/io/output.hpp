@@ -43,6 +43,7 @@ public:
   std::string picture(const StateRecord& state);
 
   const std::string& last_snapshot() const { return last_snapshot_; }
+  const StateRecord& last_state() const { return last_state_; } // of the last snapshot written
   SnapshotMetadata metadata(Engine& engine) const;
 
 private:
