@@ -12,12 +12,13 @@ std::string width_name(Width width) {
   case Width::int128: return "int128";
   case Width::checked128: return "checked128";
   case Width::float64: return "double";
+  case Width::float128: return "float128";
   }
   return "?";
 }
 
 bool parse_width(const std::string& text, Width& width) {
-  for (Width candidate : {Width::int32, Width::int64, Width::int128, Width::checked128, Width::float64}) {
+  for (Width candidate : {Width::int32, Width::int64, Width::int128, Width::checked128, Width::float64, Width::float128}) {
     if (text == width_name(candidate)) {
       width = candidate;
       return true;
@@ -44,6 +45,7 @@ int width_bits(Width width) {
   case Width::int128: return 128;
   case Width::checked128: return 128;
   case Width::float64: return 53; // mantissa bits
+  case Width::float128: return 113;
   }
   return 0;
 }
@@ -68,6 +70,9 @@ LatticeChoice choose_lattice(const LatticeRequest& request, double extent, doubl
   choice.bits_extent = signed_bits(2.0 * extent / choice.quanta.position());
   choice.bits_momentum = signed_bits(max_mass * request.max_speed / choice.quanta.momentum());
   choice.bits_needed = std::max(choice.bits_extent, choice.bits_momentum) + request.headroom_bits;
+  choice.bits_headroom = request.headroom_bits;
+  choice.extent = extent;
+  choice.momentum = max_mass * request.max_speed;
 
   std::ostringstream why;
   why << "extent " << extent << " m at dq = 2^" << choice.quanta.position_exponent << " m needs "
@@ -88,7 +93,7 @@ LatticeChoice choose_lattice(const LatticeRequest& request, double extent, doubl
     why << " -> " << width_name(choice.width) << " (narrowest that fits)";
   } else {
     choice.width = request.width;
-    if (choice.width != Width::float64 && choice.bits_needed > width_bits(choice.width)) {
+    if (!is_floating(choice.width) && choice.bits_needed > width_bits(choice.width)) {
       throw std::invalid_argument(why.str() + ", more than " + width_name(choice.width) + " holds (" +
                                   std::to_string(width_bits(choice.width)) + " bits)");
     }

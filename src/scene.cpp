@@ -147,7 +147,7 @@ Scene read_scene(const toml::table& document, const std::string& source) {
 
   for (auto&& [key, node] : document) {
     static const std::set<std::string> sections = {"scene", "domain", "particles", "kernel", "material",
-                                                   "gravity", "lattice", "time", "initial", "wave_mode", "terrain", "flow",
+                                                   "sph", "gravity", "lattice", "time", "initial", "wave_mode", "terrain", "flow",
                                                    "sponge", "fluid", "output"};
     if (!sections.count(std::string(key.str()))) {
       throw InputError(node_location(node, source) + ": " + std::string(key.str()) + ": unknown section");
@@ -190,6 +190,13 @@ Scene read_scene(const toml::table& document, const std::string& source) {
   if (!(scene.support_factor >= 1.0 && scene.support_factor <= 10.0)) kernel.fail("support", "must be between 1 and 10 particle spacings");
   kernel.reject_unknown_keys();
 
+  SectionReader sph = section("sph");
+  std::string density_text = sph.text("density", "summation");
+  if (density_text == "summation") scene.density_method = DensityMethod::summation;
+  else if (density_text == "continuity") scene.density_method = DensityMethod::continuity;
+  else sph.fail("density", "unknown density method '" + density_text + "' (summation, continuity)");
+  sph.reject_unknown_keys();
+
   SectionReader material = section("material");
   std::string eos_text = material.text("eos", "liquid");
   if (!parse_eos(eos_text, scene.eos.type)) material.fail("eos", "unknown equation of state '" + eos_text + "' (liquid, ideal_gas, isothermal)");
@@ -227,7 +234,7 @@ Scene read_scene(const toml::table& document, const std::string& source) {
   } else if (parse_width(width_text, scene.lattice.width)) {
     scene.lattice.width_automatic = false;
   } else {
-    lattice.fail("width", "unknown width '" + width_text + "' (auto, int32, int64, int128, checked128, double)");
+    lattice.fail("width", "unknown width '" + width_text + "' (auto, int32, int64, int128, checked128, double, float128)");
   }
   scene.lattice.position_resolution = lattice.number("position_resolution", 1e-9);
   check_positive(lattice, "position_resolution", scene.lattice.position_resolution);
@@ -349,6 +356,9 @@ Scene read_scene(const toml::table& document, const std::string& source) {
     }
     if (scene.integrator != IntegratorType::leapfrog) {
       flow.fail("velocity", "conveyed walls are placed at whole steps: use time.integrator = \"leapfrog\"");
+    }
+    if (scene.density_method == DensityMethod::continuity) {
+      flow.fail("velocity", "conveyed walls carry no momentum, so the continuity density cannot see them: use sph.density = \"summation\"");
     }
     if (std::fabs(scene.flow_velocity) > 0.5 * scene.lattice.max_speed) {
       flow.fail("velocity", "must stay below half of lattice.max_speed");

@@ -141,7 +141,7 @@ struct CellGrid {
         int128 value = NumberTraits<Number>::widen(q[axis]);
         j = static_cast<std::int64_t>(value * count[axis] / extent[axis]);
       } else {
-        j = static_cast<std::int64_t>(std::floor(q[axis] * static_cast<double>(count[axis]) /
+        j = static_cast<std::int64_t>(std::floor(NumberTraits<Number>::to_double(q[axis]) * static_cast<double>(count[axis]) /
                                                  static_cast<double>(extent_real[axis])));
       }
       j = std::min<std::int64_t>(std::max<std::int64_t>(j, 0), count[axis] - 1);

@@ -14,11 +14,15 @@ namespace revsph {
 using int128 = __int128;
 using checked_int128 = boost::multiprecision::checked_int128_t;
 
-// Width of the state numbers. Plain double is the non-lattice reference.
-enum class Width { int32, int64, int128, checked128, float64 };
+// Width of the state numbers. Plain double is the non-lattice reference for
+// cost; float128 (positions and momenta held and summed in IEEE binary128,
+// increments computed in double) is the high-precision reference trajectory.
+enum class Width { int32, int64, int128, checked128, float64, float128 };
 
 std::string width_name(Width width);
 bool parse_width(const std::string& text, Width& width);
+// The two floating-point states: no lattice, no quanta, not reversible.
+inline bool is_floating(Width width) { return width == Width::float64 || width == Width::float128; }
 
 // Odd-symmetric rounding to the nearest integer, halves away from zero:
 // round(-y) == -round(y) exactly, which momentum-flip reversal needs.
@@ -157,6 +161,34 @@ struct NumberTraits<double> {
   }
 };
 
+// GCC's IEEE binary128 (the type Boost.Multiprecision's float128 wraps):
+// 113-bit significand. Only the state is held in it: kernels, pressures and
+// the increments they give are computed in double, so the rounding left is
+// about 1e-16 of each increment instead of 1e-16 of the state it is added to.
+template <>
+struct NumberTraits<__float128> {
+  static constexpr bool is_lattice = false;
+  static constexpr int bits = 113;
+  static constexpr const char* name = "float128";
+  static bool from_real(double y, __float128& out) {
+    out = y;
+    return std::isfinite(y);
+  }
+  static double to_double(__float128 value) { return static_cast<double>(value); }
+  static bool add(__float128 a, __float128 b, __float128& out) {
+    out = a + b;
+    return std::isfinite(static_cast<double>(out));
+  }
+  static bool sub(__float128 a, __float128 b, __float128& out) {
+    out = a - b;
+    return std::isfinite(static_cast<double>(out));
+  }
+  static bool negate(__float128 a, __float128& out) {
+    out = -a;
+    return true;
+  }
+};
+
 // Quanta of the lattice: q = round(x / dq), p = round(m v / dp), both powers
 // of two so that conversions are exact scalings.
 struct Quanta {
@@ -183,6 +215,9 @@ struct LatticeChoice {
   int bits_momentum = 0; // bits for the largest expected momentum, sign included
   int bits_needed = 0;  // the larger of the two plus headroom
   int bits_available = 0;
+  int bits_headroom = 0;
+  double extent = 0;   // m, the largest box extent plus walls
+  double momentum = 0; // kg m/s, heaviest particle at max_speed
   std::string reason;
 };
 

@@ -47,7 +47,8 @@ struct ParticleSet {
     reorder(id, order, scratch);
   }
 
-private:
+  // One array by `order`, through `scratch`; also for per-particle arrays
+  // kept outside the set (the continuity density).
   template <class T>
   static void reorder(std::vector<T>& values, const std::vector<std::uint32_t>& order, std::vector<unsigned char>& scratch) {
     const std::size_t count = values.size();

@@ -33,6 +33,8 @@ struct FluidBlock {
 
 enum class InitialVelocity { rest, uniform, taylor_green, random, sound_wave };
 
+enum class DensityMethod { summation, continuity };
+
 struct Scene {
   std::string name;
   std::string description;
@@ -54,6 +56,10 @@ struct Scene {
   // [kernel]
   KernelType kernel = KernelType::wendland_c2;
   double support_factor = 3.0; // support radius R in units of spacing
+
+  // [sph]: density as a function of the positions (summation, the
+  // symplectic form) or as a state variable (continuity, classical WCSPH).
+  DensityMethod density_method = DensityMethod::summation;
 
   // [material]
   Eos eos;

@@ -15,6 +15,7 @@
 #include "revsph/setup.hpp"
 #include "revsph/state_hash.hpp"
 #include "revsph/terms/background_pressure.hpp"
+#include "revsph/terms/continuity.hpp"
 #include "revsph/terms/density.hpp"
 #include "revsph/terms/pressure.hpp"
 
@@ -23,6 +24,7 @@
 #include <omp.h>
 #include <cstring>
 #include <sstream>
+#include <type_traits>
 
 namespace revsph {
 
@@ -62,8 +64,9 @@ private:
   void compute_pressure();
   void compute_impulses();
   // Sort, density, pressure, and impulses at the current q for a kick of
-  // `kick` dt (the first kick of a step unless told otherwise).
-  void compute_forces(double kick);
+  // `kick` dt (the first kick of a step unless told otherwise); `sorted`
+  // skips the sort when the particles were sorted at these positions.
+  void compute_forces(double kick, bool sorted = false);
   void compute_forces() { compute_forces(kick_scale_.front()); }
   // Walls push but never pull: a wall particle's liquid pressure is floored
   // at zero (and its internal energy with it), so fluid does not stick to
@@ -86,7 +89,13 @@ private:
   void kick(int sign = 1);
   void drift(double fraction, int sign = 1);
   bool displacement(std::size_t a, int axis, double scale, Number& out) const;
-  void undo(int kicks_done, int drifts_done);
+  // Continuity density: rho += sign (fraction dt) drho/dt at the current q
+  // and p (a failing call takes back what it added before it throws).
+  void apply_continuity(double fraction, int sign);
+  // The step's sub-steps in order: K0, then per stage i (D_i K_i+1), with
+  // the continuity density (C_i D_i C_i K_i+1). Undoes the first
+  // `operations_done` of them from the end, with exact inverses.
+  void undo(int operations_done);
   void negate_momenta();
   // Undoes the last `steps` whole steps: flip, step, flip.
   void rewind(long long steps);
@@ -123,8 +132,10 @@ private:
   std::vector<std::uint32_t> order_;
   std::vector<std::int32_t> cell_of_slot_;
   std::vector<std::uint32_t> cell_fill_;
-  std::vector<std::int64_t> density_count_;
+  std::vector<std::int64_t> density_count_; // summation: recomputed at every force evaluation; continuity: the state
   std::vector<double> pressure_factor_;
+  bool continuity_ = false;        // sph.density = "continuity"
+  bool density_is_state_ = false;  // set once the continuity density has its start value
   std::array<std::vector<Number>, Dim> impulse_;
   bool forces_valid_ = false;
   FailureSlot failure_;
@@ -162,13 +173,17 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
     position_quantum_ = lattice.quanta.position();
     momentum_quantum_ = lattice.quanta.momentum();
   } else {
-    info_.irreversible_terms.push_back("plain double state (no lattice): rounding is not reversible");
+    info_.irreversible_terms.push_back(std::string("plain ") + Traits::name + " state (no lattice): rounding is not reversible");
   }
   substep_ = substeps(scene.integrator);
   kick_scale_ = kick_scales(scene.integrator);
   impulse_scale_ = kick_scale_.front() * dt_ / momentum_quantum_;
   drift_scale_ = dt_ * momentum_quantum_ / position_quantum_;
-  density_quantum_ = std::ldexp(1.0, static_cast<int>(std::floor(std::log2(scene.density))) - 40);
+  // Density counts: 2^-40 of the reference density on the lattice (2^23 of
+  // headroom in int64); 2^-52 for the floating states, so their density is
+  // rounded no coarser than a double (2^11 of headroom, far beyond any
+  // compression a weakly compressible or gas scene reaches).
+  density_quantum_ = std::ldexp(1.0, static_cast<int>(std::floor(std::log2(scene.density))) - (Traits::is_lattice ? 40 : 52));
   for (int axis = 0; axis < Dim; ++axis) gravity_[axis] = scene.gravity[axis];
   if (scene.background_pressure_fraction != 0.0) {
     background_.fraction = scene.background_pressure_fraction;
@@ -289,6 +304,14 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
       break;
     case EosType::isothermal: particles_.constant[slot] = 0.0; break;
     }
+  }
+  if (scene.density_method == DensityMethod::continuity) {
+    // From here on the summation density at t = 0 is the state's start value.
+    continuity_ = true;
+    density_is_state_ = true;
+    info_.terms.push_back("continuity-equation density (classical WCSPH, thesis eq. 1.51a): rho is a state variable, "
+                          "advanced by half a drift's worth before and after each drift in integer counts, so the step "
+                          "stays reversible; it is not a function of the positions, so no Hamiltonian is conserved exactly");
   }
   compute_forces();
   if (scene.relaxation_steps > 0) relax(scene.relaxation_steps, scene.relaxation_damping);
@@ -457,11 +480,13 @@ void Simulation<Dim, Number>::sort_by_cell() {
   std::copy(grid_.start.begin(), grid_.start.end() - 1, cell_fill_.begin());
   for (std::size_t slot = 0; slot < count; ++slot) order_[cell_fill_[cell_of_slot_[slot]]++] = static_cast<std::uint32_t>(slot);
   particles_.permute(order_, scratch_);
+  if (density_is_state_) ParticleSet<Dim, Number>::reorder(density_count_, order_, scratch_);
   grid_.plan_slabs(omp_get_max_threads());
 }
 
 template <int Dim, class Number>
 void Simulation<Dim, Number>::compute_density() {
+  if (density_is_state_) return; // continuity: advanced by apply_continuity, not recomputed
   const std::size_t count = particles_.size();
   const double inverse_quantum = 1.0 / density_quantum_;
   with_kernel([&](const auto& kernel) {
@@ -520,9 +545,9 @@ void Simulation<Dim, Number>::compute_impulses() {
 }
 
 template <int Dim, class Number>
-void Simulation<Dim, Number>::compute_forces(double kick) {
+void Simulation<Dim, Number>::compute_forces(double kick, bool sorted) {
   impulse_scale_ = kick * dt_ / momentum_quantum_;
-  sort_by_cell();
+  if (!sorted) sort_by_cell();
   compute_density();
   compute_pressure();
   compute_impulses();
@@ -618,18 +643,50 @@ void Simulation<Dim, Number>::drift(double fraction, int sign) {
 }
 
 template <int Dim, class Number>
-void Simulation<Dim, Number>::undo(int kicks_done, int drifts_done) {
-  // The step so far was K0 D0 K1 D1 ...; undo it from the end with exact
-  // inverses. A kick's impulses are recomputed at the positions it was
-  // made at, which undoing the later drifts has restored.
-  while (kicks_done > 0 || drifts_done > 0) {
-    if (kicks_done > drifts_done) {
-      --kicks_done;
-      compute_forces(kick_scale_[kicks_done]);
+void Simulation<Dim, Number>::apply_continuity(double fraction, int sign) {
+  if (sign < 0) sort_by_cell(); // undoing: the positions may have moved since the last sort
+  std::array<const Number*, Dim> momentum;
+  for (int axis = 0; axis < Dim; ++axis) momentum[axis] = particles_.momentum[axis].data();
+  auto apply = [&](double scale) {
+    with_kernel([&](const auto& kernel) {
+      ContinuityDensity<std::decay_t<decltype(kernel)>, Number, Dim> term{
+          kernel, particles_.mass.data(), momentum, particles_.id.data(), momentum_quantum_, scale, density_count_.data(), failure_};
+      for_each_pair(particles_, grid_, geometry_, term);
+    });
+  };
+  const double scale = sign * fraction * dt_ / density_quantum_;
+  apply(scale);
+  if (failure_.failed) {
+    // The failing pairs added nothing; the same pairs with -scale take the rest back.
+    FailureSlot first = failure_;
+    apply(-scale);
+    failure_ = first;
+    failure_.raise_if_failed(steps_);
+  }
+}
+
+template <int Dim, class Number>
+void Simulation<Dim, Number>::undo(int operations_done) {
+  // Every sub-step is undone at the state it was made from, which undoing
+  // the later ones has restored: a kick's impulses are recomputed at the
+  // positions (and continuity density) they were made at.
+  const int per_stage = continuity_ ? 4 : 2;
+  while (operations_done > 0) {
+    const int index = --operations_done;
+    if (index == 0) {
+      compute_forces(kick_scale_[0]);
       kick(-1);
+      continue;
+    }
+    const int stage = (index - 1) / per_stage;
+    const int position = (index - 1) % per_stage;
+    if (position == per_stage - 1) {
+      compute_forces(kick_scale_[stage + 1]);
+      kick(-1);
+    } else if (continuity_ && position != 1) {
+      apply_continuity(0.5 * substep_[stage], -1);
     } else {
-      --drifts_done;
-      drift(substep_[drifts_done], -1);
+      drift(substep_[stage], -1);
     }
   }
   compute_forces();
@@ -638,21 +695,34 @@ void Simulation<Dim, Number>::undo(int kicks_done, int drifts_done) {
 template <int Dim, class Number>
 void Simulation<Dim, Number>::step() {
   // The impulses at hand are those for kick_scale_[0] at the current q.
-  int kicks_done = 0, drifts_done = 0;
+  int operations_done = 0;
   try {
     kick();
-    ++kicks_done;
+    ++operations_done;
     const int stages = static_cast<int>(substep_.size());
     for (int i = 0; i < stages; ++i) {
+      // The continuity density goes by the trapezoidal rule around the
+      // drift, with the velocities of this stage: half at the start
+      // positions, half at the end ones. Reversed, the halves swap places
+      // and cancel exactly (the rate is odd in the velocities).
+      if (continuity_) {
+        apply_continuity(0.5 * substep_[i], 1);
+        ++operations_done;
+      }
       drift(substep_[i]);
-      ++drifts_done;
-      compute_forces(kick_scale_[i + 1]);
+      ++operations_done;
+      if (continuity_) {
+        sort_by_cell();
+        apply_continuity(0.5 * substep_[i], 1);
+        ++operations_done;
+      }
+      compute_forces(kick_scale_[i + 1], continuity_);
       kick();
-      ++kicks_done;
+      ++operations_done;
     }
   } catch (const RunFailure&) {
     // Back to the state at the start of the step (the last good data).
-    undo(kicks_done, drifts_done);
+    undo(operations_done);
     throw;
   }
   // kick_scale_[stages] == kick_scale_[0]: the impulses stay valid for the
@@ -794,7 +864,7 @@ std::vector<std::string> Simulation<Dim, Number>::total_momentum() const {
     } else {
       double sum = 0;
       for (std::size_t a = 0; a < particles_.size(); ++a) {
-        if (particles_.kind[a] == Kind::fluid) sum += particles_.momentum[axis][a];
+        if (particles_.kind[a] == Kind::fluid) sum += Traits::to_double(particles_.momentum[axis][a]);
       }
       std::ostringstream text;
       text.precision(17);
@@ -926,8 +996,8 @@ StateRecord Simulation<Dim, Number>::export_state() {
         record.position[axis][id] = Traits::widen(q);
         record.momentum[axis][id] = Traits::widen(p);
       } else {
-        record.position_real[axis][id] = q;
-        record.momentum_real[axis][id] = p;
+        record.position_real[axis][id] = Traits::to_double(q);
+        record.momentum_real[axis][id] = Traits::to_double(p);
       }
     }
   }
@@ -942,6 +1012,9 @@ void Simulation<Dim, Number>::import_state(const StateRecord& record) {
   if (record.quanta.position_exponent != info_.lattice.quanta.position_exponent ||
       record.quanta.momentum_exponent != info_.lattice.quanta.momentum_exponent) {
     throw InputError(where + ": lattice quanta differ from the scene's");
+  }
+  if constexpr (std::is_same_v<Number, __float128>) {
+    throw InputError(where + ": float128 states are kept in snapshots to double precision only; run the reference from the scene's start");
   }
   const std::size_t count = particles_.size();
   if (record.size() != count) throw InputError(where + ": " + std::to_string(record.size()) + " particles, the scene has " + std::to_string(count));
@@ -967,6 +1040,11 @@ void Simulation<Dim, Number>::import_state(const StateRecord& record) {
         particles_.momentum[axis][a] = record.momentum_real[axis][a];
       }
     }
+  }
+  if (continuity_) {
+    // The state's density, in counts: exact, since the snapshot's rho is a
+    // count times the quantum.
+    for (std::size_t a = 0; a < count; ++a) density_count_[a] = std::llround(record.density[a] / density_quantum_);
   }
   steps_ = record.steps;
   signed_steps_ = record.signed_steps;
@@ -1014,8 +1092,8 @@ CompareReport Simulation<Dim, Number>::compare_to_reference() const {
         largest_real = std::max(largest_real, static_cast<double>(dq) * position_quantum_);
         differs |= dq != 0 || dp != 0;
       } else {
-        double dq = std::fabs(geometry_.separation(q, reference_position_[axis][id], axis));
-        double dp = std::fabs(p - reference_momentum_[axis][id]);
+        double dq = std::fabs(Traits::to_double(geometry_.separation(q, reference_position_[axis][id], axis)));
+        double dp = std::fabs(Traits::to_double(p - reference_momentum_[axis][id]));
         largest_real = std::max(largest_real, dq);
         differs |= dq != 0 || dp != 0;
       }
@@ -1048,6 +1126,7 @@ std::unique_ptr<Engine> make_simulation(const Scene& scene, const LatticeChoice&
   case Width::int128: return std::make_unique<Simulation<Dim, int128>>(scene, lattice);
   case Width::checked128: return std::make_unique<Simulation<Dim, checked_int128>>(scene, lattice);
   case Width::float64: return std::make_unique<Simulation<Dim, double>>(scene, lattice);
+  case Width::float128: return std::make_unique<Simulation<Dim, __float128>>(scene, lattice);
   }
   return nullptr;
 }

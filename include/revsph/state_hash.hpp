@@ -15,6 +15,7 @@ class StateHash {
 public:
   void mix(int128 value) { bytes(&value, sizeof value); }
   void mix(double value) { bytes(&value, sizeof value); }
+  void mix(__float128 value) { bytes(&value, sizeof value); }
   std::uint64_t value() const { return hash_; }
 
 private:

@@ -59,6 +59,9 @@ void add_common_json(JsonObject& json, const Session& session) {
       .add("lattice_bits", static_cast<long long>(info.lattice.bits_available))
       .add("dt", info.dt)
       .add("integrator", integrator_name(session.scene.integrator))
+      .add("kernel", kernel_name(session.scene.kernel))
+      .add("support_factor", session.scene.support_factor)
+      .add("density_method", session.scene.density_method == DensityMethod::summation ? "summation" : "continuity")
       .add("energy_tolerance", session.scene.energy_tolerance)
       .add("energy_check_every", session.scene.energy_check_every)
       .add("peak_rss_bytes", peak_rss_bytes())
@@ -92,7 +95,7 @@ std::array<std::vector<double>, 3> positions_of(const StateRecord& state, double
   for (int axis = 0; axis < state.dimension; ++axis) {
     out[axis].resize(state.size());
     for (std::size_t i = 0; i < state.size(); ++i) {
-      out[axis][i] = state.width == Width::float64 ? state.position_real[axis][i]
+      out[axis][i] = is_floating(state.width) ? state.position_real[axis][i]
                                                    : static_cast<double>(state.position[axis][i]) * position_quantum;
     }
   }
@@ -136,7 +139,7 @@ bool drive(Session& session, long long steps, const std::string& label, long lon
           for (int axis = 0; axis < state.dimension; ++axis) {
             for (std::size_t i = 0; i < state.size(); ++i) largest = std::max(largest, std::fabs(now[axis][i] - found->second[axis][i]));
           }
-          error = state.width == Width::float64 ? static_cast<long long>(std::ceil(largest / dq)) : std::llround(largest / dq);
+          error = is_floating(state.width) ? static_cast<long long>(std::ceil(largest / dq)) : std::llround(largest / dq);
         }
       }
     }
@@ -350,7 +353,7 @@ int command_roundtrip(const CommonOptions& common, const RunOptions& options) {
       std::printf("exact: every integer of the state is back (%lld particles)\n",
                   static_cast<long long>(engine.info().fluid_particles + engine.info().wall_particles));
     } else {
-      const bool lattice = engine.info().lattice.width != Width::float64;
+      const bool lattice = !is_floating(engine.info().lattice.width);
       std::printf("NOT exact: %lld particles differ, largest difference %s%s, %.3g m in position\n",
                   static_cast<long long>(comparison.particles_differing), comparison.max_lattice_difference.c_str(),
                   lattice ? " (lattice units)" : "", comparison.max_position_difference);
@@ -402,10 +405,23 @@ int command_info(const CommonOptions& common) {
                 scene.dimension == 2 ? " per metre of depth" : "");
     std::printf("lattice %s: dq = 2^%d m, dp = 2^%d kg m/s\n  why: %s\n", width_name(info.lattice.width).c_str(),
                 info.lattice.quanta.position_exponent, info.lattice.quanta.momentum_exponent, info.lattice.reason.c_str());
+    if (!is_floating(info.lattice.width)) {
+      // What each need of the scene takes of the integer, so a user can see
+      // what a narrower width or a coarser quantum would buy.
+      const LatticeChoice& lattice = info.lattice;
+      std::printf("  bits: extent %d (2 x %.6g m at dq = 2^%d m), momentum %d (%.6g kg m/s at dp = 2^%d kg m/s, "
+                  "lattice.max_speed %.6g m/s), headroom %d: %d needed of %d (%s)\n",
+                  lattice.bits_extent, lattice.extent, lattice.quanta.position_exponent, lattice.bits_momentum,
+                  lattice.momentum, lattice.quanta.momentum_exponent, scene.lattice.max_speed, lattice.bits_headroom,
+                  lattice.bits_needed, lattice.bits_available, width_name(lattice.width).c_str());
+    }
+    std::printf("density %s\n", scene.density_method == DensityMethod::summation
+                                      ? "by summation (a function of the positions: the symplectic form)"
+                                      : "by the continuity equation (a state variable: classical WCSPH)");
     std::printf("dt %.6g s (%s; stability estimate %.6g s); integrator %s (order %d); %lld cells\n", info.dt,
                 scene.dt > 0 ? "set by the scene" : "Courant estimate courant * R / c", scene.stability_limit(),
                 integrator_name(scene.integrator).c_str(), integrator_order(scene.integrator), static_cast<long long>(info.cells));
-    if (info.lattice.width != Width::float64) {
+    if (!is_floating(info.lattice.width)) {
       // A drift is an odd number of dq: slower particles still move 1 dq.
       std::printf("smallest drift dq/dt = %.3g m/s: slower motion is not resolved, a rest state jitters at about half that\n",
                   info.lattice.quanta.position() / info.dt);
@@ -427,6 +443,7 @@ int command_info(const CommonOptions& common) {
           .add("bits_extent", static_cast<long long>(info.lattice.bits_extent))
           .add("bits_momentum", static_cast<long long>(info.lattice.bits_momentum))
           .add("bits_needed", static_cast<long long>(info.lattice.bits_needed))
+          .add("bits_headroom", static_cast<long long>(info.lattice.bits_headroom))
           .add("lattice_reason", info.lattice.reason)
           .add("irreversible_terms", info.irreversible_terms);
       std::printf("%s\n", json.text().c_str());
@@ -442,12 +459,12 @@ int command_diff(const std::string& first, const std::string& second, bool json_
     if (a.state.dimension != b.state.dimension || a.state.size() != b.state.size()) {
       throw InputError(second + ": not the same particles as " + first + " (dimension or count differ)");
     }
-    const bool lattice = a.state.width != Width::float64 && b.state.width != Width::float64;
+    const bool lattice = !is_floating(a.state.width) && !is_floating(b.state.width);
     if (lattice && (a.state.quanta.position_exponent != b.state.quanta.position_exponent ||
                     a.state.quanta.momentum_exponent != b.state.quanta.momentum_exponent)) {
       throw InputError(second + ": lattice quanta differ from " + first + "'s; states are not comparable integer by integer");
     }
-    if (a.state.width == Width::float64 || b.state.width == Width::float64) {
+    if (is_floating(a.state.width) || is_floating(b.state.width)) {
       if (a.state.width != b.state.width) throw InputError(second + ": one snapshot is on the lattice, the other in plain double");
     }
     long long differing = 0;

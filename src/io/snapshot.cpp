@@ -18,7 +18,7 @@ std::string hex64(std::uint64_t value) {
 
 std::uint64_t hash_state(const StateRecord& state) {
   StateHash hash;
-  const bool lattice = state.width != Width::float64;
+  const bool lattice = !is_floating(state.width);
   for (std::size_t i = 0; i < state.size(); ++i) {
     for (int axis = 0; axis < state.dimension; ++axis) {
       if (lattice) {
@@ -137,7 +137,7 @@ void write_contents(hid_t file, const StateRecord& state, const SnapshotMetadata
   attribute_string(file, "state_hash", metadata.state_hash);
   attribute_int(file, "dimension", dim);
   attribute_string(file, "lattice_width", width_name(state.width));
-  attribute_int(file, "lattice_bits", state.width == Width::float64 ? 0 : width_bits(state.width));
+  attribute_int(file, "lattice_bits", is_floating(state.width) ? 0 : width_bits(state.width));
   attribute_int(file, "position_quantum_exponent", state.quanta.position_exponent);
   attribute_int(file, "momentum_quantum_exponent", state.quanta.momentum_exponent);
   attribute_int(file, "steps", state.steps);
@@ -151,7 +151,7 @@ void write_contents(hid_t file, const StateRecord& state, const SnapshotMetadata
   attribute_number(file, "box_lower", H5T_NATIVE_DOUBLE, metadata.box_lower.data(), 3);
 
   Handle state_group(check_id(H5Gcreate2(file, "state", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "state"), H5Gclose);
-  if (state.width == Width::float64) {
+  if (is_floating(state.width)) {
     auto q = rows_of<double>(n, dim, dim, [&](int a, std::size_t i) { return state.position_real[a][i]; });
     auto p = rows_of<double>(n, dim, dim, [&](int a, std::size_t i) { return state.momentum_real[a][i]; });
     dataset(state_group, "position", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, q, n, dim, "m from box_lower");
@@ -373,7 +373,7 @@ Snapshot read_snapshot(const std::string& path) {
       }
     }
   };
-  if (state.width == Width::float64) {
+  if (is_floating(state.width)) {
     auto q = reader.data<double>("state/position", H5T_NATIVE_DOUBLE, n, dim);
     auto p = reader.data<double>("state/momentum", H5T_NATIVE_DOUBLE, n, dim);
     for (int axis = 0; axis < dim; ++axis) {
