@@ -1,0 +1,86 @@
+#!/usr/bin/python3
+"""Error against wall time per method, with the Pareto front marked, from
+bench/results/method_accuracy.csv (bench/method_accuracy.sh).
+
+    /usr/bin/python3 bench/plot_method_accuracy.py [CSV] [FIGURE.png]
+
+One panel per scene: every run a point (rms position error against the
+reference at the fixed time, against wall time), the runs of one method
+joined in order of their step count. The Pareto front (no other run is both
+faster and more accurate) is drawn as a step line and its runs ringed; the
+reference's own error (against its twice finer twin) is the dotted floor.
+Also prints, per scene, the Pareto runs as a markdown table.
+"""
+import csv
+import math
+import sys
+from collections import defaultdict
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+
+source = sys.argv[1] if len(sys.argv) > 1 else "bench/results/method_accuracy.csv"
+figure_path = sys.argv[2] if len(sys.argv) > 2 else "docs/figures/method_accuracy.png"
+rows = [r for r in csv.DictReader(open(source))]
+scenes = list(dict.fromkeys(r["scene"] for r in rows))
+
+
+def number(text):
+    try:
+        return float(text)
+    except ValueError:
+        return math.nan
+
+
+def pareto(points):
+    """Runs no other run beats in both wall time and error."""
+    ordered = sorted(points, key=lambda p: (p[0], p[1]))
+    front, best = [], math.inf
+    for point in ordered:
+        if point[1] < best:
+            front.append(point)
+            best = point[1]
+    return front
+
+
+fig, axes = plt.subplots(1, len(scenes), figsize=(7.5 * len(scenes), 6.2), squeeze=False)
+markers = "osD^v<>pPX*h"
+for panel, scene in zip(axes[0], scenes):
+    mine = [r for r in rows if r["scene"] == scene]
+    methods = list(dict.fromkeys(r["method"] for r in mine))
+    points = []
+    for index, method in enumerate(methods):
+        runs = sorted((r for r in mine if r["method"] == method), key=lambda r: int(r["steps"]))
+        xs = [number(r["wall_seconds"]) for r in runs]
+        ys = [number(r["position_error_rms_m"]) for r in runs]
+        good = [(x, y, r) for x, y, r in zip(xs, ys, runs) if math.isfinite(y) and y > 0]
+        if not good:
+            continue
+        panel.plot([g[0] for g in good], [g[1] for g in good], marker=markers[index % len(markers)],
+                   linestyle="-" if "double" not in method else "--", label=method.replace(";", ","))
+        points += [(x, y, method, r) for x, y, r in good]
+    front = pareto([(p[0], p[1], p[2], p[3]) for p in points])
+    panel.step([p[0] for p in front], [p[1] for p in front], where="post", color="black", linewidth=1.0, alpha=0.6)
+    panel.scatter([p[0] for p in front], [p[1] for p in front], s=160, facecolors="none", edgecolors="black",
+                  label="Pareto front")
+    floor = [number(r["reference_error_rms_m"]) for r in mine if number(r["reference_error_rms_m"]) > 0]
+    if floor:
+        panel.axhline(max(floor), color="grey", linestyle=":", label="reference's own error (largest)")
+    panel.set_xscale("log")
+    panel.set_yscale("log")
+    panel.set_xlabel("wall time, s (1 thread, median)")
+    panel.set_ylabel("rms position error at T against the float128 reference, m")
+    horizon = mine[0]["time_s"]
+    panel.set_title(f"{scene}: T = {horizon} s, {int(float(mine[0]['particle_steps_per_second']) * float(mine[0]['wall_seconds']) / int(mine[0]['steps']))} particles")
+    panel.grid(True, which="both", alpha=0.3)
+    panel.legend(fontsize=7, loc="best")
+    print(f"\n{scene}: Pareto front (fastest first)\n")
+    print("| method | steps | wall s | rms error m | energy change |")
+    print("|---|---|---|---|---|")
+    for x, y, method, r in front:
+        print(f"| {method.replace(';', ',')} | {r['steps']} | {x:.3f} | {y:.3e} | {number(r['energy_change_max']):.2e} |")
+fig.tight_layout()
+fig.savefig(figure_path, dpi=110)
+print(f"\nwrote {figure_path}")
