@@ -5,10 +5,11 @@
 # Each method runs one scene to a fixed simulated time T with n steps
 # (dt = T / n, n doubling), on one thread, and its final positions are
 # compared with a reference trajectory of the same scene and model (kernel,
-# support, density method): the float128 state, kahan_li6, at 4 times the
-# finest n of the sweep. A second reference at 8 times says how good the
-# first one is. Also recorded: the energy error max |E(t) - E0| / scale
-# over the run, and, for the lattice, the run's own forward-back error.
+# support, density method): the double_double state, kahan_li6, at the finest n
+# of the sweep. A second reference at twice that n says how good the first
+# one is. Also recorded: the energy error max |E(t) - E0| / scale
+# over the run (checked every 10 steps, the default). Roundtrip errors are in
+# bench/double_divergence.sh and the test suite, not here.
 #
 #   bash bench/method_accuracy.sh [REPEATS=3] [OUT=bench/results/method_accuracy.csv]
 #
@@ -65,7 +66,7 @@ run_once() {
   local -a sets=()
   mapfile -t sets < <(set_args "$@")
   "$revsph" run "$file" --threads 1 --steps "$steps" --out "$dir" --json \
-    --set "time.dt=$dt" --set time.check_stability=false --set time.energy_check_every=1 \
+    --set "time.dt=$dt" --set time.check_stability=false \
     --set "output.every_steps=$steps" "${sets[@]}" 2>/dev/null | tail -1
 }
 
@@ -87,14 +88,14 @@ for entry in "${scenes[@]}"; do
       model_sets=()
       for word in "${sets[@]}"; do case $word in kernel.*|sph.*) model_sets+=("$word");; esac; done
       key=$(echo "$model" | tr -c 'a-zA-Z0-9\n' '_')
-      for factor in 4 8; do
+      for factor in 1 2; do
         steps=$((finest * factor))
         dt=$($python -c "print(repr($horizon / $steps))")
         run_once "$file" "$steps" "$dt" "$work/ref_${label}_${key}_$factor" "${scene_sets[@]}" "${model_sets[@]}" \
-          lattice.width=\"float128\" time.integrator=\"kahan_li6\" > "$work/ref_${label}_${key}_$factor.json"
+          lattice.width=\"double_double\" time.integrator=\"kahan_li6\" time.energy_check_every=100 > "$work/ref_${label}_${key}_$factor.json"
       done
-      reference[$model]=$(ls "$work/ref_${label}_${key}_4"/*.h5 | tail -1)
-      fine=$(ls "$work/ref_${label}_${key}_8"/*.h5 | tail -1)
+      reference[$model]=$(ls "$work/ref_${label}_${key}_1"/*.h5 | tail -1)
+      fine=$(ls "$work/ref_${label}_${key}_2"/*.h5 | tail -1)
       reference_error[$model]=$($python tools/trajectory_error.py "${reference[$model]}" "$fine" --field rms)
       echo "$label reference ($model): rms error against its twice finer twin ${reference_error[$model]} m" >&2
     fi

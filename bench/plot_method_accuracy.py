@@ -71,7 +71,7 @@ for panel, scene in zip(axes[0], scenes):
     panel.set_xscale("log")
     panel.set_yscale("log")
     panel.set_xlabel("wall time, s (1 thread, median)")
-    panel.set_ylabel("rms position error at T against the float128 reference, m")
+    panel.set_ylabel("rms position error at T against the double_double reference, m")
     horizon = mine[0]["time_s"]
     panel.set_title(f"{scene}: T = {horizon} s, {int(float(mine[0]['particle_steps_per_second']) * float(mine[0]['wall_seconds']) / int(mine[0]['steps']))} particles")
     panel.grid(True, which="both", alpha=0.3)

@@ -42,13 +42,14 @@
 #   unchecked_step      its failure step
 #   unchecked_energy_ratio  energy_final / energy_initial when it reached until_s
 #   wall_seconds        run time of the revsph calls (s), for the budget only
+#   density             sph.density: summation or continuity
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-bench/results/stability_map.csv}
 mkdir -p "$(dirname "$out")"
 revsph=build/revsph
 courants=${COURANTS:-"0.1 0.2 0.3 0.4 0.5 0.6 0.7 0.8 0.9 1.0 1.2 1.5"}
-# method = integrator:kernel:support
+# method = integrator:kernel:support[:density] (density: summation, the default, or continuity)
 methods=${METHODS:-"leapfrog:wendland_c2:3 yoshida4:wendland_c2:3 kahan_li6:wendland_c2:3 leapfrog:wendland_c2:4 leapfrog:cubic_spline:3"}
 # scene:until:spacings. dam_break_coarse: 0.25 s, the column's first collapse
 # (1042 steps at courant 0.1 and dr = 0.04 m), at dr = 0.08, 0.04, 0.02 m;
@@ -56,7 +57,7 @@ methods=${METHODS:-"leapfrog:wendland_c2:3 yoshida4:wendland_c2:3 kahan_li6:wend
 # 32 x 32 and 64 x 64 (128 x 128 would take longer than the rest together).
 scenes=${SCENES:-"dam_break_coarse:0.25:0.08,0.04,0.02 perturbed_box:2.0:0.03125,0.015625"}
 
-echo "scene,spacing_m,particles,integrator,kernel,support,courant,dt_s,until_s,steps_planned,status,failure_cause,failure_step,failure_time_s,failure_particle,steps_done,energy_change_max,max_speed_run_m_per_s,unchecked_status,unchecked_cause,unchecked_step,unchecked_energy_ratio,wall_seconds" > "$out"
+echo "scene,spacing_m,particles,integrator,kernel,support,courant,dt_s,until_s,steps_planned,status,failure_cause,failure_step,failure_time_s,failure_particle,steps_done,energy_change_max,max_speed_run_m_per_s,unchecked_status,unchecked_cause,unchecked_step,unchecked_energy_ratio,wall_seconds,density" > "$out"
 # One revsph run: its JSON summary on stdout; exit 0 (stable) and 3 (failed)
 # are results, anything else (bad input) stops the sweep.
 run_one() {
@@ -77,11 +78,13 @@ for scene_entry in $scenes; do
   IFS=: read -r scene until spacings <<< "$scene_entry"
   for spacing in ${spacings//,/ }; do
     for method in $methods; do
-      IFS=: read -r integrator kernel support <<< "$method"
+      IFS=: read -r integrator kernel support density <<< "$method"
+      density=${density:-summation}
       for courant in $courants; do
         run_started=$(date +%s.%N)
         settings=(--set particles.spacing="$spacing" --set kernel.type="$kernel" --set kernel.support="$support"
-          --set time.integrator="$integrator" --set time.courant="$courant" --set time.check_stability=false)
+          --set time.integrator="$integrator" --set time.courant="$courant" --set time.check_stability=false
+          --set sph.density="$density")
         checked=$(run_one "${settings[@]}" --set time.energy_check_every=1) || exit 1
         unchecked='{}'
         if echo "$checked" | grep -q '"failure_cause":"energy blow-up'; then
@@ -102,7 +105,7 @@ row = ['$scene', $spacing, d['particles'], '$integrator', '$kernel', $support, $
        'failed' if failed else 'stable',
        d.get('failure_cause', ''), d.get('failure_step', ''), f\"{d['failure_step'] * dt:.6g}\" if failed else '',
        d.get('failure_particle', ''), d['steps_done'], f\"{d['energy_change_max']:.4g}\", f\"{d['max_speed_run']:.4g}\",
-       *unchecked, $seconds]
+       *unchecked, $seconds, '$density']
 csv.writer(sys.stdout, lineterminator='\\n').writerow(row)" "$checked" "$unchecked" >> "$out"
         tail -1 "$out"
       done

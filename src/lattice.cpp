@@ -12,13 +12,13 @@ std::string width_name(Width width) {
   case Width::int128: return "int128";
   case Width::checked128: return "checked128";
   case Width::float64: return "double";
-  case Width::float128: return "float128";
+  case Width::double_double: return "double_double";
   }
   return "?";
 }
 
 bool parse_width(const std::string& text, Width& width) {
-  for (Width candidate : {Width::int32, Width::int64, Width::int128, Width::checked128, Width::float64, Width::float128}) {
+  for (Width candidate : {Width::int32, Width::int64, Width::int128, Width::checked128, Width::float64, Width::double_double}) {
     if (text == width_name(candidate)) {
       width = candidate;
       return true;
@@ -45,7 +45,7 @@ int width_bits(Width width) {
   case Width::int128: return 128;
   case Width::checked128: return 128;
   case Width::float64: return 53; // mantissa bits
-  case Width::float128: return 113;
+  case Width::double_double: return 106;
   }
   return 0;
 }

@@ -234,7 +234,7 @@ Scene read_scene(const toml::table& document, const std::string& source) {
   } else if (parse_width(width_text, scene.lattice.width)) {
     scene.lattice.width_automatic = false;
   } else {
-    lattice.fail("width", "unknown width '" + width_text + "' (auto, int32, int64, int128, checked128, double, float128)");
+    lattice.fail("width", "unknown width '" + width_text + "' (auto, int32, int64, int128, checked128, double, double_double)");
   }
   scene.lattice.position_resolution = lattice.number("position_resolution", 1e-9);
   check_positive(lattice, "position_resolution", scene.lattice.position_resolution);

@@ -1,7 +1,7 @@
 // Every method of the speed/accuracy comparison (issue 5): integrators,
 // kernels and density methods come back exactly on the lattice; the
 // continuity density is a real second model, thread-independent and
-// restartable; the float128 reference is a sharper trajectory than double.
+// restartable; the double-double reference is a sharper trajectory than double.
 #include "helpers.hpp"
 #include "revsph/failure.hpp"
 
@@ -132,12 +132,31 @@ TEST_CASE("a failing step with the continuity density is undone exactly") {
   }
 }
 
-TEST_CASE("the float128 reference: the same trajectory as double, with far less rounding") {
+TEST_CASE("double-double sums keep what double drops") {
+  // 1 + 10^6 increments of 1e-17: double never moves off 1 (each is below
+  // half an ulp); double-double holds the 1e-11 they add up to.
+  DoubleDouble sum(1.0);
+  double plain = 1.0;
+  for (int i = 0; i < 1000000; ++i) {
+    sum += DoubleDouble(1e-17);
+    plain += 1e-17;
+  }
+  CHECK(plain == 1.0);
+  CHECK(std::fabs((sum - DoubleDouble(1.0)).to_double() - 1e-11) < 1e-24);
+  // Exact cancellation and ordering.
+  const DoubleDouble a = DoubleDouble(1.0) + DoubleDouble(1e-20);
+  CHECK((a - DoubleDouble(1.0)).to_double() == doctest::Approx(1e-20).epsilon(1e-12));
+  CHECK(DoubleDouble(1.0) < a);
+  CHECK(-a < DoubleDouble(-1.0));
+  CHECK((a / 2.0).high == 0.5);
+}
+
+TEST_CASE("the double-double reference: the same trajectory as double, with far less rounding") {
   // Forward and back in plain double misses the start by the rounding of
-  // every step, amplified by the flow; the float128 state rounds only its
+  // every step, amplified by the flow; the double-double state rounds only its
   // increments, so it comes back orders of magnitude closer.
   auto in_double = make_engine(case_scene("dam_break_coarse", {"lattice.width=double"}));
-  auto in_quad = make_engine(case_scene("dam_break_coarse", {"lattice.width=float128"}));
+  auto in_quad = make_engine(case_scene("dam_break_coarse", {"lattice.width=double_double"}));
   CHECK_FALSE(in_quad->info().irreversible_terms.empty());
   in_double->save_reference();
   in_quad->save_reference();
@@ -149,7 +168,7 @@ TEST_CASE("the float128 reference: the same trajectory as double, with far less 
   for (std::size_t i = 0; i < a.size(); ++i) {
     for (int axis = 0; axis < 2; ++axis) apart = std::max(apart, std::fabs(a.x[axis][i] - b.x[axis][i]));
   }
-  MESSAGE("double and float128 after 1000 steps: up to " << apart << " m apart");
+  MESSAGE("double and double_double after 1000 steps: up to " << apart << " m apart");
   CHECK(apart > 0);
   CHECK(apart < 1e-9); // the same discrete model: they part only by rounding
   for (Engine* engine : {in_double.get(), in_quad.get()}) {
@@ -159,7 +178,7 @@ TEST_CASE("the float128 reference: the same trajectory as double, with far less 
   }
   const double miss_double = in_double->compare_to_reference().max_position_difference;
   const double miss_quad = in_quad->compare_to_reference().max_position_difference;
-  MESSAGE("1000 steps forward and back: double misses by " << miss_double << " m, float128 by " << miss_quad << " m");
+  MESSAGE("1000 steps forward and back: double misses by " << miss_double << " m, double_double by " << miss_quad << " m");
   CHECK(miss_double > 0);
   CHECK(miss_quad < miss_double / 100);
 }

@@ -2,6 +2,8 @@
 // choice of integer width for a scene.
 #pragma once
 
+#include "revsph/double_double.hpp"
+
 #include <boost/multiprecision/cpp_int.hpp>
 #include <cmath>
 #include <cstdint>
@@ -15,14 +17,14 @@ using int128 = __int128;
 using checked_int128 = boost::multiprecision::checked_int128_t;
 
 // Width of the state numbers. Plain double is the non-lattice reference for
-// cost; float128 (positions and momenta held and summed in IEEE binary128,
+// cost; double_double (positions and momenta held and summed in double-double,
 // increments computed in double) is the high-precision reference trajectory.
-enum class Width { int32, int64, int128, checked128, float64, float128 };
+enum class Width { int32, int64, int128, checked128, float64, double_double };
 
 std::string width_name(Width width);
 bool parse_width(const std::string& text, Width& width);
 // The two floating-point states: no lattice, no quanta, not reversible.
-inline bool is_floating(Width width) { return width == Width::float64 || width == Width::float128; }
+inline bool is_floating(Width width) { return width == Width::float64 || width == Width::double_double; }
 
 // Odd-symmetric rounding to the nearest integer, halves away from zero:
 // round(-y) == -round(y) exactly, which momentum-flip reversal needs.
@@ -161,29 +163,29 @@ struct NumberTraits<double> {
   }
 };
 
-// GCC's IEEE binary128 (the type Boost.Multiprecision's float128 wraps):
-// 113-bit significand. Only the state is held in it: kernels, pressures and
-// the increments they give are computed in double, so the rounding left is
-// about 1e-16 of each increment instead of 1e-16 of the state it is added to.
+// Double-double state (double_double.hpp): only the state is held in it;
+// kernels, pressures and the increments they give are computed in double,
+// so the rounding left is about 1e-16 of each increment instead of 1e-16
+// of the state it is added to.
 template <>
-struct NumberTraits<__float128> {
+struct NumberTraits<DoubleDouble> {
   static constexpr bool is_lattice = false;
-  static constexpr int bits = 113;
-  static constexpr const char* name = "float128";
-  static bool from_real(double y, __float128& out) {
-    out = y;
+  static constexpr int bits = 106;
+  static constexpr const char* name = "double_double";
+  static bool from_real(double y, DoubleDouble& out) {
+    out = DoubleDouble(y);
     return std::isfinite(y);
   }
-  static double to_double(__float128 value) { return static_cast<double>(value); }
-  static bool add(__float128 a, __float128 b, __float128& out) {
+  static double to_double(const DoubleDouble& value) { return value.to_double(); }
+  static bool add(const DoubleDouble& a, const DoubleDouble& b, DoubleDouble& out) {
     out = a + b;
-    return std::isfinite(static_cast<double>(out));
+    return std::isfinite(out.high);
   }
-  static bool sub(__float128 a, __float128 b, __float128& out) {
+  static bool sub(const DoubleDouble& a, const DoubleDouble& b, DoubleDouble& out) {
     out = a - b;
-    return std::isfinite(static_cast<double>(out));
+    return std::isfinite(out.high);
   }
-  static bool negate(__float128 a, __float128& out) {
+  static bool negate(const DoubleDouble& a, DoubleDouble& out) {
     out = -a;
     return true;
   }

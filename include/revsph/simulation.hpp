@@ -1013,8 +1013,8 @@ void Simulation<Dim, Number>::import_state(const StateRecord& record) {
       record.quanta.momentum_exponent != info_.lattice.quanta.momentum_exponent) {
     throw InputError(where + ": lattice quanta differ from the scene's");
   }
-  if constexpr (std::is_same_v<Number, __float128>) {
-    throw InputError(where + ": float128 states are kept in snapshots to double precision only; run the reference from the scene's start");
+  if constexpr (std::is_same_v<Number, DoubleDouble>) {
+    throw InputError(where + ": double_double states are kept in snapshots to double precision only; run the reference from the scene's start");
   }
   const std::size_t count = particles_.size();
   if (record.size() != count) throw InputError(where + ": " + std::to_string(record.size()) + " particles, the scene has " + std::to_string(count));
@@ -1126,7 +1126,7 @@ std::unique_ptr<Engine> make_simulation(const Scene& scene, const LatticeChoice&
   case Width::int128: return std::make_unique<Simulation<Dim, int128>>(scene, lattice);
   case Width::checked128: return std::make_unique<Simulation<Dim, checked_int128>>(scene, lattice);
   case Width::float64: return std::make_unique<Simulation<Dim, double>>(scene, lattice);
-  case Width::float128: return std::make_unique<Simulation<Dim, __float128>>(scene, lattice);
+  case Width::double_double: return std::make_unique<Simulation<Dim, DoubleDouble>>(scene, lattice);
   }
   return nullptr;
 }

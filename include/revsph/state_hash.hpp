@@ -15,7 +15,10 @@ class StateHash {
 public:
   void mix(int128 value) { bytes(&value, sizeof value); }
   void mix(double value) { bytes(&value, sizeof value); }
-  void mix(__float128 value) { bytes(&value, sizeof value); }
+  void mix(const DoubleDouble& value) {
+    mix(value.high);
+    mix(value.low);
+  }
   std::uint64_t value() const { return hash_; }
 
 private:
