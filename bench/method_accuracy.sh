@@ -13,6 +13,8 @@
 #
 #   bash bench/method_accuracy.sh [REPEATS=3] [OUT=bench/results/method_accuracy.csv]
 #
+# ONLY=label runs one of the two scenes (dam_break_coarse, perturbed_box_64).
+#
 # CSV schema (one row per run):
 #   scene, method (label), width, integrator, kernel, support_factor,
 #   density_method, steps, dt_s, time_s (T), wall_seconds (median of
@@ -43,7 +45,7 @@ methods=(
   "int64 leapfrog|lattice.width=\"int64\""
   "int128 leapfrog|lattice.width=\"int128\""
   "checked128 leapfrog|lattice.width=\"checked128\""
-  "int32 leapfrog (dq 2^-20 m)|lattice.width=\"int32\" lattice.position_resolution=1e-6 lattice.velocity_resolution=1e-3 lattice.headroom_bits=2"
+  "int32 leapfrog (dq 2^-20 m)|lattice.width=\"int32\" lattice.position_resolution=1e-6 lattice.velocity_resolution=1e-5 lattice.headroom_bits=2"
   "double leapfrog|lattice.width=\"double\""
   "int64 yoshida4|lattice.width=\"int64\" time.integrator=\"yoshida4\""
   "int64 kahan_li6|lattice.width=\"int64\" time.integrator=\"kahan_li6\""
@@ -67,11 +69,12 @@ run_once() {
   mapfile -t sets < <(set_args "$@")
   "$revsph" run "$file" --threads 1 --steps "$steps" --out "$dir" --json \
     --set "time.dt=$dt" --set time.check_stability=false \
-    --set "output.every_steps=$steps" "${sets[@]}" 2>/dev/null | tail -1
+    --set output.enabled=true --set "output.every_steps=$steps" "${sets[@]}" 2>/dev/null | tail -1
 }
 
 for entry in "${scenes[@]}"; do
   IFS='|' read -r file label horizon base scene_set <<<"$entry"
+  [ -n "${ONLY:-}" ] && [ "$ONLY" != "$label" ] && continue
   scene_sets=()
   [ -n "$scene_set" ] && read -r -a scene_sets <<<"$scene_set"
   finest=$((base * multiples[${#multiples[@]} - 1]))
