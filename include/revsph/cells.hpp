@@ -20,6 +20,7 @@ struct CellGrid {
   std::array<bool, Dim> periodic{};
   std::vector<std::uint32_t> start;        // first sorted slot of each cell, size cells + 1
   static constexpr int stencil = Dim == 2 ? 9 : 27;
+  static constexpr int forward = stencil / 2; // offsets after the centre: at most this many runs a cell
   // The forward half of a cell's neighbours (stencil offsets after the
   // centre in linear order: (+1,0), (-1..+1,+1) in 2D), as runs of
   // consecutive cells, each with the periodic shift (multiples of the
@@ -31,7 +32,7 @@ struct CellGrid {
     std::int32_t end_cell = 0; // one past the last
     std::array<std::int8_t, Dim> wrap{}; // -1, 0, +1 extents added to q_b
   };
-  std::vector<Run> runs;                 // stencil slots per cell
+  std::vector<Run> runs;                 // `forward` slots per cell
   std::vector<std::uint8_t> run_count;   // runs used per cell
   // Slabs of whole layers along the last axis, balanced by particle count,
   // for the threads: a cell writes to its own layer and the next, so slabs
@@ -60,7 +61,7 @@ struct CellGrid {
     }
     const std::int64_t total = cells();
     start.assign(total + 1, 0);
-    runs.assign(total * stencil, Run{});
+    runs.assign(total * forward, Run{});
     run_count.assign(total, 0);
     for (std::int64_t cell = 0; cell < total; ++cell) {
       std::array<std::int64_t, Dim> index{};
@@ -94,7 +95,7 @@ struct CellGrid {
         if (!inside) continue;
         run.first_cell = static_cast<std::int32_t>(linear);
         run.end_cell = run.first_cell + 1;
-        Run* runs_of_cell = &runs[cell * stencil];
+        Run* runs_of_cell = &runs[cell * forward];
         std::uint8_t& used = run_count[cell];
         if (used > 0 && runs_of_cell[used - 1].end_cell == run.first_cell && runs_of_cell[used - 1].wrap == run.wrap) {
           runs_of_cell[used - 1].end_cell++;

@@ -55,7 +55,7 @@ inline void pairs_with(const ParticleSet<Dim, Number>& particles, const Geometry
 template <int Dim, class Number, class Body>
 inline void pairs_of_cell(const ParticleSet<Dim, Number>& particles, const CellGrid<Dim>& grid,
                           const Geometry<Dim, Number>& geometry, std::int64_t cell, Body& body) {
-  const auto* runs = grid.runs.data() + cell * CellGrid<Dim>::stencil;
+  const auto* runs = grid.runs.data() + cell * CellGrid<Dim>::forward;
   const int run_count = grid.run_count[cell];
   const std::uint32_t cell_end = grid.start[cell + 1];
   for (std::uint32_t a = grid.start[cell]; a < cell_end; ++a) {
