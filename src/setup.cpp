@@ -84,6 +84,17 @@ InitialParticles generate_particles(const Scene& scene) {
   std::array<std::size_t, 3> count{1, 1, 1};
   for (int axis = 0; axis < dim; ++axis) count[axis] = sites[axis].size();
   const std::size_t total = count[0] * count[1] * count[2];
+  const bool moving = scene.initial_velocity != InitialVelocity::rest;
+  // Room for every site at once: no regrowth copies, and the pages of sites
+  // that hold no particle are never touched.
+  for (int axis = 0; axis < dim; ++axis) {
+    result.position[axis].reserve(total);
+    if (moving) result.velocity[axis].reserve(total);
+  }
+  result.mass.reserve(total);
+  result.kind.reserve(total);
+  if (scene.isothermal_atmosphere) result.entropy.reserve(total);
+  if (scene.hydrostatic) result.hydrostatic_pressure.reserve(total);
   for (std::size_t linear = 0; linear < total; ++linear) {
     std::size_t rest = linear;
     for (int axis = 0; axis < dim; ++axis) {
@@ -137,8 +148,10 @@ InitialParticles generate_particles(const Scene& scene) {
         v[0] = scene.velocity_amplitude * std::sin(2.0 * math::pi / scene.size[0] * x[0]);
       }
     }
-    result.position.push_back(x);
-    result.velocity.push_back(v);
+    for (int axis = 0; axis < dim; ++axis) {
+      result.position[axis].push_back(x[axis]);
+      if (moving) result.velocity[axis].push_back(v[axis]);
+    }
     if (scene.isothermal_atmosphere) {
       const double z = x[dim - 1];
       const double rho = scene.atmosphere_density(z);
@@ -148,8 +161,8 @@ InitialParticles generate_particles(const Scene& scene) {
       result.mass.push_back(mass);
     }
     result.kind.push_back(is_wall ? Kind::wall : Kind::fluid);
-    result.conveyed.push_back(under_ground);
-    result.hydrostatic_pressure.push_back(scene.hydrostatic ? hydrostatic_pressure(scene, x, margin) : 0.0);
+    if (scene.terrain.enabled) result.conveyed.push_back(under_ground);
+    if (scene.hydrostatic) result.hydrostatic_pressure.push_back(hydrostatic_pressure(scene, x, margin));
   }
   return result;
 }

@@ -2,7 +2,9 @@
 // offsets from the box's lower corner; momenta p are in units of dp.
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <bit>
 #include <cstdint>
 #include <new>
 #include <vector>
@@ -11,24 +13,61 @@ namespace revsph {
 
 enum class Kind : std::uint8_t { fluid = 0, wall = 1 };
 
+// A per-particle double that is often one value for all particles (the
+// mass of a uniform lattice, the entropy constant of a uniform gas): then it
+// is stored once and read through an index mask of 0, so the common case
+// costs no memory and its reads no branch.
+struct ParticleValues {
+  std::vector<double> values; // one value (uniform) or one per particle
+  std::size_t mask = 0;       // 0 when uniform, all ones when per particle
+
+  // What the pair terms read: values[i & mask].
+  struct View {
+    const double* values;
+    std::size_t mask;
+    double operator[](std::size_t i) const { return values[i & mask]; }
+  };
+
+  double operator[](std::size_t i) const { return values[i & mask]; }
+  View view() const { return {values.data(), mask}; }
+  bool uniform() const { return mask == 0; }
+
+  void assign_uniform(double value) {
+    values.assign(1, value);
+    values.shrink_to_fit();
+    mask = 0;
+  }
+  // Per-particle values, kept as one when they are all the same bits.
+  void assign(std::vector<double> per_particle) {
+    const auto bits = [](double x) { return std::bit_cast<std::uint64_t>(x); };
+    const bool same = std::all_of(per_particle.begin(), per_particle.end(),
+                                  [&](double x) { return bits(x) == bits(per_particle.front()); });
+    if (same && !per_particle.empty()) {
+      assign_uniform(per_particle.front());
+      return;
+    }
+    values = std::move(per_particle);
+    mask = ~std::size_t(0);
+  }
+};
+
 template <int Dim, class Number>
 struct ParticleSet {
   std::array<std::vector<Number>, Dim> position; // lattice units
   std::array<std::vector<Number>, Dim> momentum; // lattice units; zero for walls
-  std::vector<double> mass;                      // kg (per metre of depth in 2D)
-  std::vector<double> constant;                  // rho0_a (liquid) or K_a (gas)
+  ParticleValues mass;                           // kg (per metre of depth in 2D)
+  ParticleValues constant;                       // rho0_a (liquid) or K_a (gas)
   std::vector<Kind> kind;
-  std::vector<std::int64_t> id;                  // stable identity across reordering
+  std::vector<std::uint32_t> id;                 // stable identity across reordering (slots are 32-bit too)
 
-  std::size_t size() const { return mass.size(); }
+  std::size_t size() const { return kind.size(); }
 
+  // The per-particle arrays except mass and constant, which are assigned whole.
   void resize(std::size_t count) {
     for (int axis = 0; axis < Dim; ++axis) {
       position[axis].resize(count);
       momentum[axis].resize(count);
     }
-    mass.resize(count);
-    constant.resize(count);
     kind.resize(count);
     id.resize(count);
   }
@@ -41,8 +80,8 @@ struct ParticleSet {
       reorder(position[axis], order, scratch);
       reorder(momentum[axis], order, scratch);
     }
-    reorder(mass, order, scratch);
-    reorder(constant, order, scratch);
+    if (!mass.uniform()) reorder(mass.values, order, scratch);
+    if (!constant.uniform()) reorder(constant.values, order, scratch);
     reorder(kind, order, scratch);
     reorder(id, order, scratch);
   }

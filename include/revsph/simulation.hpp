@@ -23,6 +23,7 @@
 #include <csignal>
 #include <omp.h>
 #include <cstring>
+#include <limits>
 #include <sstream>
 #include <type_traits>
 
@@ -222,21 +223,24 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
   // step buffers are allocated, to keep the peak memory down.
   auto initial = std::make_unique<InitialParticles>(generate_particles(scene));
   const std::size_t count = initial->size();
+  if (count > std::numeric_limits<std::uint32_t>::max()) {
+    throw InputError(scene.source_path + ": " + std::to_string(count) + " particles; at most 2^32 - 1 are supported");
+  }
   particles_.resize(count);
   for (std::size_t i = 0; i < count; ++i) {
-    particles_.mass[i] = initial->mass[i];
     particles_.kind[i] = initial->kind[i];
-    particles_.id[i] = static_cast<std::int64_t>(i);
+    particles_.id[i] = static_cast<std::uint32_t>(i);
     (initial->kind[i] == Kind::fluid ? info_.fluid_particles : info_.wall_particles)++;
     for (int axis = 0; axis < Dim; ++axis) {
-      double q = (initial->position[i][axis] - box_lower_[axis]) / position_quantum_;
-      double p = initial->mass[i] * initial->velocity[i][axis] / momentum_quantum_;
+      double q = (initial->position[axis][i] - box_lower_[axis]) / position_quantum_;
+      double p = initial->velocity[axis].empty() ? 0.0 : initial->mass[i] * initial->velocity[axis][i] / momentum_quantum_;
       if (!Traits::from_real(q, particles_.position[axis][i]) || !Traits::from_real(p, particles_.momentum[axis][i])) {
         throw InputError(scene.source_path + ": lattice: particle " + std::to_string(i) +
                          " does not fit the " + width_name(lattice.width) + " lattice");
       }
     }
   }
+  particles_.mass.assign(std::move(initial->mass));
   info_.particle_mass = count ? particles_.mass[0] : 0.0;
   if (scene.terrain.enabled) {
     conveyed_ = initial->conveyed;
@@ -244,8 +248,8 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
     conveyed_depth_.assign(count, 0.0);
     for (std::size_t i = 0; i < count; ++i) {
       if (!conveyed_[i]) continue;
-      conveyed_x_[i] = initial->position[i][0];
-      conveyed_depth_[i] = initial->position[i][Dim - 1] - scene.terrain.elevation(initial->position[i][0]);
+      conveyed_x_[i] = initial->position[0][i];
+      conveyed_depth_[i] = initial->position[Dim - 1][i] - scene.terrain.elevation(initial->position[0][i]);
     }
   }
   // The same formula as during the run, so a roundtrip ends on the same bits.
@@ -262,8 +266,8 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
     if (initial->kind[i] != Kind::wall || (scene.terrain.enabled && initial->conveyed[i])) continue;
     for (int axis = 0; axis < Dim; ++axis) {
       const Number& q = particles_.position[axis][i];
-      if (initial->position[i][axis] < 0.0) wall_inner_lower_[axis] = std::max(wall_inner_lower_[axis], q);
-      if (initial->position[i][axis] > scene.size[axis]) wall_inner_upper_[axis] = std::min(wall_inner_upper_[axis], q);
+      if (initial->position[axis][i] < 0.0) wall_inner_lower_[axis] = std::max(wall_inner_lower_[axis], q);
+      if (initial->position[axis][i] > scene.size[axis]) wall_inner_upper_[axis] = std::min(wall_inner_upper_[axis], q);
     }
   }
   std::vector<double> hydrostatic_by_id = std::move(initial->hydrostatic_pressure);
@@ -282,28 +286,30 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
   // walls included (the reference-density fix of Kincl & Pavelka 2023).
   sort_by_cell();
   compute_density();
-  for (std::size_t slot = 0; slot < count; ++slot) {
-    const double rho = static_cast<double>(density_count_[slot]) * density_quantum_;
-    switch (eos_.type) {
-    case EosType::liquid:
-      particles_.constant[slot] = rho - hydrostatic_by_id[particles_.id[slot]] / (eos_.sound_speed * eos_.sound_speed);
-      break;
-    case EosType::ideal_gas:
-      if (entropy_by_id.empty()) {
-        particles_.constant[slot] = scene.pressure / math::power(scene.density, eos_.gamma);
+  const bool per_particle_constant = eos_.type == EosType::liquid || (eos_.type == EosType::ideal_gas && !entropy_by_id.empty());
+  if (eos_.type == EosType::ideal_gas && !per_particle_constant) {
+    particles_.constant.assign_uniform(scene.pressure / math::power(scene.density, eos_.gamma));
+  }
+  if (eos_.type == EosType::isothermal) particles_.constant.assign_uniform(0.0);
+  if (per_particle_constant) {
+    std::vector<double> constant(count);
+    for (std::size_t slot = 0; slot < count; ++slot) {
+      const double rho = static_cast<double>(density_count_[slot]) * density_quantum_;
+      if (eos_.type == EosType::liquid) {
+        const double hydrostatic = hydrostatic_by_id.empty() ? 0.0 : hydrostatic_by_id[particles_.id[slot]];
+        constant[slot] = rho - hydrostatic / (eos_.sound_speed * eos_.sound_speed);
       } else if (particles_.kind[slot] == Kind::wall) {
         // Walls of the atmosphere: the background pressure at their own SPH
         // density. The outer layers see a truncated kernel (rho up to 34%
         // low) and with the profile's K they pulled on the gas once the
         // well-balancing term took the background away (docs/atmosphere.md).
         const double z = real_coordinate(slot, scene.dimension - 1);
-        particles_.constant[slot] = scene.atmosphere_pressure(z) / math::power(rho, eos_.gamma);
+        constant[slot] = scene.atmosphere_pressure(z) / math::power(rho, eos_.gamma);
       } else {
-        particles_.constant[slot] = entropy_by_id[particles_.id[slot]];
+        constant[slot] = entropy_by_id[particles_.id[slot]];
       }
-      break;
-    case EosType::isothermal: particles_.constant[slot] = 0.0; break;
     }
+    particles_.constant.assign(std::move(constant));
   }
   if (scene.density_method == DensityMethod::continuity) {
     // From here on the summation density at t = 0 is the state's start value.
@@ -490,7 +496,7 @@ void Simulation<Dim, Number>::compute_density() {
   const std::size_t count = particles_.size();
   const double inverse_quantum = 1.0 / density_quantum_;
   with_kernel([&](const auto& kernel) {
-    DensitySummation<std::decay_t<decltype(kernel)>> term{kernel, particles_.mass.data(), inverse_quantum, density_count_.data()};
+    DensitySummation<std::decay_t<decltype(kernel)>> term{kernel, particles_.mass.view(), inverse_quantum, density_count_.data()};
 #pragma omp parallel for schedule(static)
     for (std::size_t a = 0; a < count; ++a) term.self(static_cast<std::uint32_t>(a));
     for_each_pair(particles_, grid_, geometry_, term);
@@ -518,7 +524,7 @@ void Simulation<Dim, Number>::compute_impulses() {
     using Kernel = std::decay_t<decltype(kernel)>;
     std::array<Number*, Dim> impulse;
     for (int axis = 0; axis < Dim; ++axis) impulse[axis] = impulse_[axis].data();
-    PressureImpulse<Kernel, Number, Dim> term{kernel, particles_.mass.data(), pressure_factor_.data(), particles_.kind.data(),
+    PressureImpulse<Kernel, Number, Dim> term{kernel, particles_.mass.view(), pressure_factor_.data(), particles_.kind.data(),
                                               particles_.id.data(), impulse_scale_, impulse, failure_};
     for_each_pair(particles_, grid_, geometry_, term);
   });
@@ -650,7 +656,7 @@ void Simulation<Dim, Number>::apply_continuity(double fraction, int sign) {
   auto apply = [&](double scale) {
     with_kernel([&](const auto& kernel) {
       ContinuityDensity<std::decay_t<decltype(kernel)>, Number, Dim> term{
-          kernel, particles_.mass.data(), momentum, particles_.id.data(), momentum_quantum_, scale, density_count_.data(), failure_};
+          kernel, particles_.mass.view(), momentum, particles_.id.data(), momentum_quantum_, scale, density_count_.data(), failure_};
       for_each_pair(particles_, grid_, geometry_, term);
     });
   };
@@ -1022,10 +1028,8 @@ void Simulation<Dim, Number>::import_state(const StateRecord& record) {
     if (record.id[id] != static_cast<std::int64_t>(id) || record.kind[id] > 1) throw InputError(where + ": particle ids or kinds are not those of the scene");
   }
   for (std::size_t a = 0; a < count; ++a) {
-    particles_.id[a] = static_cast<std::int64_t>(a);
+    particles_.id[a] = static_cast<std::uint32_t>(a);
     particles_.kind[a] = static_cast<Kind>(record.kind[a]);
-    particles_.mass[a] = record.mass[a];
-    particles_.constant[a] = record.constant[a];
     for (int axis = 0; axis < Dim; ++axis) {
       if constexpr (Traits::is_lattice) {
         const int128 q = record.position[axis][a];
@@ -1041,6 +1045,8 @@ void Simulation<Dim, Number>::import_state(const StateRecord& record) {
       }
     }
   }
+  particles_.mass.assign(record.mass);
+  particles_.constant.assign(record.constant);
   if (continuity_) {
     // The state's density, in counts: exact, since the snapshot's rho is a
     // count times the quantum.

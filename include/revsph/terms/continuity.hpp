@@ -10,6 +10,7 @@
 
 #include "revsph/failure.hpp"
 #include "revsph/lattice.hpp"
+#include "revsph/particles.hpp"
 
 #include <array>
 #include <cmath>
@@ -20,9 +21,9 @@ namespace revsph {
 template <class Kernel, class Number, int Dim>
 struct ContinuityDensity {
   const Kernel& kernel;
-  const double* mass;
+  ParticleValues::View mass;
   std::array<const Number*, Dim> momentum; // state units
-  const std::int64_t* id;
+  const std::uint32_t* id;
   double momentum_quantum; // kg m/s per state unit
   double scale;            // (fraction of dt) dt / (kg/m^3 per count), signed
   std::int64_t* density;   // counts per particle

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "revsph/lattice.hpp"
+#include "revsph/particles.hpp"
 
 #include <array>
 #include <cmath>
@@ -14,7 +15,7 @@ namespace revsph {
 template <class Kernel>
 struct DensitySummation {
   const Kernel& kernel;
-  const double* mass;
+  ParticleValues::View mass;
   double inverse_quantum; // 1 / (kg/m^3 per count)
   std::int64_t* density;  // counts per particle
 

@@ -17,10 +17,10 @@ namespace revsph {
 template <class Kernel, class Number, int Dim>
 struct PressureImpulse {
   const Kernel& kernel;
-  const double* mass;
+  ParticleValues::View mass;
   const double* pressure_factor; // P / rho^2 per particle
   const Kind* kind;
-  const std::int64_t* id;
+  const std::uint32_t* id;
   double impulse_scale; // (dt / 2) / dp
   std::array<Number*, Dim> impulse;
   FailureSlot& failure;
