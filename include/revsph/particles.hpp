@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <cstddef>
 #include <cstdint>
 #include <new>
+#include <type_traits>
 #include <vector>
 
 namespace revsph {
@@ -73,9 +75,9 @@ struct ParticleSet {
   }
 
   // Reorders every per-particle array by `order` (new slot -> old slot),
-  // one array at a time through `scratch` (bytes, grown once and reused),
-  // so the reorder costs one array's worth of memory, not a second set.
-  void permute(const std::vector<std::uint32_t>& order, std::vector<unsigned char>& scratch) {
+  // one array at a time through `scratch` (room for one array of any of
+  // them), so the reorder costs one array's worth of memory, not a second set.
+  void permute(const std::uint32_t* order, std::byte* scratch) {
     for (int axis = 0; axis < Dim; ++axis) {
       reorder(position[axis], order, scratch);
       reorder(momentum[axis], order, scratch);
@@ -89,13 +91,24 @@ struct ParticleSet {
   // One array by `order`, through `scratch`; also for per-particle arrays
   // kept outside the set (the continuity density).
   template <class T>
-  static void reorder(std::vector<T>& values, const std::vector<std::uint32_t>& order, std::vector<unsigned char>& scratch) {
+  static void reorder(std::vector<T>& values, const std::uint32_t* order, std::byte* scratch) {
     const std::size_t count = values.size();
-    if (scratch.size() < count * sizeof(T)) scratch.resize(count * sizeof(T));
-    T* buffer = reinterpret_cast<T*>(scratch.data());
+    T* buffer = reinterpret_cast<T*>(scratch);
     for (std::size_t slot = 0; slot < count; ++slot) new (buffer + slot) T(values[order[slot]]);
+    buffer = std::launder(buffer);
     std::copy(buffer, buffer + count, values.begin());
   }
 };
+
+// Starts the lifetimes of `count` objects of type T at `storage` (suitably
+// aligned, trivially destructible occupants), for buffers that phases which
+// never overlap use as different types; no code for trivial types.
+template <class T>
+T* begin_lifetimes(std::byte* storage, std::size_t count) {
+  static_assert(std::is_trivially_destructible_v<T>);
+  T* first = reinterpret_cast<T*>(storage);
+  for (std::size_t i = 0; i < count; ++i) new (first + i) T;
+  return std::launder(first);
+}
 
 } // namespace revsph

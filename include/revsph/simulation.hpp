@@ -24,6 +24,8 @@
 #include <omp.h>
 #include <cstring>
 #include <limits>
+#include <memory>
+#include <span>
 #include <sstream>
 #include <type_traits>
 
@@ -101,7 +103,9 @@ private:
   // Undoes the last `steps` whole steps: flip, step, flip.
   void rewind(long long steps);
   std::int64_t most_energetic_particle() const; // fluid, largest kinetic energy
-  std::vector<std::uint32_t> slots_by_id() const;
+  // Slot of every id, in the pressure-factor storage (dead outside
+  // compute_forces): valid until the next compute_forces.
+  std::span<const std::uint32_t> slots_by_id() const;
 
   Scene scene_;
   EngineInfo info_;
@@ -129,15 +133,20 @@ private:
   Geometry<Dim, Number> geometry_;
   CellGrid<Dim> grid_;
   ParticleSet<Dim, Number> particles_;
-  std::vector<unsigned char> scratch_; // reorder buffer, one array's worth
-  std::vector<std::uint32_t> order_;
-  std::vector<std::int32_t> cell_of_slot_;
   std::vector<std::uint32_t> cell_fill_;
   std::vector<std::int64_t> density_count_; // summation: recomputed at every force evaluation; continuity: the state
-  std::vector<double> pressure_factor_;
+  // Two per-particle buffers shared by phases that never overlap. The
+  // pressure factors live only from compute_pressure to compute_impulses;
+  // the rest of the time their storage holds the sort's cell index and
+  // order, or the id -> slot table. The impulses live from compute_impulses
+  // to the next sort, which reorders through their storage (and so leaves
+  // the forces invalid: every sort is followed by a compute_forces).
+  std::unique_ptr<std::byte[]> pressure_storage_; // 8 bytes a particle
+  std::unique_ptr<std::byte[]> impulse_storage_;  // Dim numbers a particle
+  double* pressure_factor_ = nullptr;             // P / rho^2, in pressure_storage_
   bool continuity_ = false;        // sph.density = "continuity"
   bool density_is_state_ = false;  // set once the continuity density has its start value
-  std::array<std::vector<Number>, Dim> impulse_;
+  std::array<Number*, Dim> impulse_{};            // in impulse_storage_
   bool forces_valid_ = false;
   FailureSlot failure_;
 
@@ -274,12 +283,14 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
   std::vector<double> entropy_by_id = std::move(initial->entropy);
   initial.reset();
 
-  order_.resize(count);
-  cell_of_slot_.resize(count);
   cell_fill_.resize(grid_.cells());
   density_count_.resize(count);
-  pressure_factor_.resize(count);
-  for (int axis = 0; axis < Dim; ++axis) impulse_[axis].assign(count, Number(0));
+  // The sort's cell index and order (2 x 4 bytes) fit the pressure factor's
+  // 8; its reorder buffer (the widest array: a Number or 8 bytes) the impulses.
+  static_assert(Dim * sizeof(Number) >= sizeof(Number) && Dim * sizeof(Number) >= 8);
+  static_assert(std::is_trivially_destructible_v<Number>); // storage reused without destructors
+  pressure_storage_ = std::make_unique_for_overwrite<std::byte[]>(count * sizeof(double));
+  impulse_storage_ = std::make_unique_for_overwrite<std::byte[]>(count * Dim * sizeof(Number));
 
   // Per-particle constants from the initial SPH density on the lattice, so
   // the start state has the intended pressure everywhere, free surfaces and
@@ -473,20 +484,23 @@ void Simulation<Dim, Number>::with_kernel(Body&& body) const {
 template <int Dim, class Number>
 void Simulation<Dim, Number>::sort_by_cell() {
   const std::size_t count = particles_.size();
+  forces_valid_ = false; // the impulses' storage is the reorder buffer
+  std::int32_t* cell_of_slot = begin_lifetimes<std::int32_t>(pressure_storage_.get(), count);
+  std::uint32_t* order = begin_lifetimes<std::uint32_t>(pressure_storage_.get() + count * sizeof(std::int32_t), count);
 #pragma omp parallel for schedule(static)
   for (std::size_t slot = 0; slot < count; ++slot) {
     std::array<Number, Dim> q;
     for (int axis = 0; axis < Dim; ++axis) q[axis] = particles_.position[axis][slot];
-    cell_of_slot_[slot] = static_cast<std::int32_t>(grid_.cell_of(q));
+    cell_of_slot[slot] = static_cast<std::int32_t>(grid_.cell_of(q));
   }
   // Stable counting sort by cell.
   std::fill(grid_.start.begin(), grid_.start.end(), 0u);
-  for (std::size_t slot = 0; slot < count; ++slot) grid_.start[cell_of_slot_[slot] + 1]++;
+  for (std::size_t slot = 0; slot < count; ++slot) grid_.start[cell_of_slot[slot] + 1]++;
   for (std::size_t cell = 0; cell + 1 < grid_.start.size(); ++cell) grid_.start[cell + 1] += grid_.start[cell];
   std::copy(grid_.start.begin(), grid_.start.end() - 1, cell_fill_.begin());
-  for (std::size_t slot = 0; slot < count; ++slot) order_[cell_fill_[cell_of_slot_[slot]]++] = static_cast<std::uint32_t>(slot);
-  particles_.permute(order_, scratch_);
-  if (density_is_state_) ParticleSet<Dim, Number>::reorder(density_count_, order_, scratch_);
+  for (std::size_t slot = 0; slot < count; ++slot) order[cell_fill_[cell_of_slot[slot]]++] = static_cast<std::uint32_t>(slot);
+  particles_.permute(order, impulse_storage_.get());
+  if (density_is_state_) ParticleSet<Dim, Number>::reorder(density_count_, order, impulse_storage_.get());
   grid_.plan_slabs(omp_get_max_threads());
 }
 
@@ -506,6 +520,7 @@ void Simulation<Dim, Number>::compute_density() {
 template <int Dim, class Number>
 void Simulation<Dim, Number>::compute_pressure() {
   const std::size_t count = particles_.size();
+  pressure_factor_ = begin_lifetimes<double>(pressure_storage_.get(), count);
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < count; ++a) {
     const double rho = static_cast<double>(density_count_[a]) * density_quantum_;
@@ -519,12 +534,14 @@ void Simulation<Dim, Number>::compute_pressure() {
 template <int Dim, class Number>
 void Simulation<Dim, Number>::compute_impulses() {
   const std::size_t count = particles_.size();
-  for (int axis = 0; axis < Dim; ++axis) std::fill(impulse_[axis].begin(), impulse_[axis].end(), Number(0));
+  Number* first = reinterpret_cast<Number*>(impulse_storage_.get());
+  std::uninitialized_fill_n(first, Dim * count, Number(0));
+  for (int axis = 0; axis < Dim; ++axis) impulse_[axis] = std::launder(first) + axis * count;
   with_kernel([&](const auto& kernel) {
     using Kernel = std::decay_t<decltype(kernel)>;
     std::array<Number*, Dim> impulse;
-    for (int axis = 0; axis < Dim; ++axis) impulse[axis] = impulse_[axis].data();
-    PressureImpulse<Kernel, Number, Dim> term{kernel, particles_.mass.view(), pressure_factor_.data(), particles_.kind.data(),
+    for (int axis = 0; axis < Dim; ++axis) impulse[axis] = impulse_[axis];
+    PressureImpulse<Kernel, Number, Dim> term{kernel, particles_.mass.view(), pressure_factor_, particles_.kind.data(),
                                               particles_.id.data(), impulse_scale_, impulse, failure_};
     for_each_pair(particles_, grid_, geometry_, term);
   });
@@ -830,10 +847,11 @@ std::int64_t Simulation<Dim, Number>::most_energetic_particle() const {
 }
 
 template <int Dim, class Number>
-std::vector<std::uint32_t> Simulation<Dim, Number>::slots_by_id() const {
-  std::vector<std::uint32_t> slot(particles_.size());
-  for (std::size_t a = 0; a < particles_.size(); ++a) slot[particles_.id[a]] = static_cast<std::uint32_t>(a);
-  return slot;
+std::span<const std::uint32_t> Simulation<Dim, Number>::slots_by_id() const {
+  const std::size_t count = particles_.size();
+  std::uint32_t* slot = begin_lifetimes<std::uint32_t>(pressure_storage_.get(), count);
+  for (std::size_t a = 0; a < count; ++a) slot[particles_.id[a]] = static_cast<std::uint32_t>(a);
+  return {slot, count};
 }
 
 template <int Dim, class Number>
