@@ -28,9 +28,11 @@ struct CellGrid {
   // Every pair of neighbouring cells appears once: in 2D an interior cell
   // has 2 runs, of 1 and 3 cells.
   struct Run {
+    // 8 bytes: a run is at most 3 cells long.
     std::int32_t first_cell = 0;
-    std::int32_t end_cell = 0; // one past the last
+    std::uint8_t length = 0;             // cells in the run
     std::array<std::int8_t, Dim> wrap{}; // -1, 0, +1 extents added to q_b
+    std::int32_t end_cell() const { return first_cell + length; } // one past the last
   };
   std::vector<Run> runs;                 // `forward` slots per cell
   std::vector<std::uint8_t> run_count;   // runs used per cell
@@ -94,11 +96,11 @@ struct CellGrid {
         // cell; such boxes are refused by the scene check (>= 3 supports).
         if (!inside) continue;
         run.first_cell = static_cast<std::int32_t>(linear);
-        run.end_cell = run.first_cell + 1;
+        run.length = 1;
         Run* runs_of_cell = &runs[cell * forward];
         std::uint8_t& used = run_count[cell];
-        if (used > 0 && runs_of_cell[used - 1].end_cell == run.first_cell && runs_of_cell[used - 1].wrap == run.wrap) {
-          runs_of_cell[used - 1].end_cell++;
+        if (used > 0 && runs_of_cell[used - 1].end_cell() == run.first_cell && runs_of_cell[used - 1].wrap == run.wrap) {
+          runs_of_cell[used - 1].length++;
         } else {
           runs_of_cell[used++] = run;
         }

@@ -70,7 +70,7 @@ inline void pairs_of_cell(const ParticleSet<Dim, Number>& particles, const CellG
         if (runs[k].wrap[axis] > 0) shifted[axis] -= geometry.extent[axis];
         else if (runs[k].wrap[axis] < 0) shifted[axis] += geometry.extent[axis];
       }
-      pairs_with(particles, geometry, shifted, a, grid.start[runs[k].first_cell], grid.start[runs[k].end_cell], body);
+      pairs_with(particles, geometry, shifted, a, grid.start[runs[k].first_cell], grid.start[runs[k].end_cell()], body);
     }
   }
 }
