@@ -133,7 +133,6 @@ private:
   Geometry<Dim, Number> geometry_;
   CellGrid<Dim> grid_;
   ParticleSet<Dim, Number> particles_;
-  std::vector<std::uint32_t> cell_fill_;
   std::vector<std::int64_t> density_count_; // summation: recomputed at every force evaluation; continuity: the state
   // Two per-particle buffers shared by phases that never overlap. The
   // pressure factors live only from compute_pressure to compute_impulses;
@@ -283,7 +282,6 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
   std::vector<double> entropy_by_id = std::move(initial->entropy);
   initial.reset();
 
-  cell_fill_.resize(grid_.cells());
   density_count_.resize(count);
   // The sort's cell index and order (2 x 4 bytes) fit the pressure factor's
   // 8; its reorder buffer (the widest array: a Number or 8 bytes) the impulses.
@@ -497,8 +495,11 @@ void Simulation<Dim, Number>::sort_by_cell() {
   std::fill(grid_.start.begin(), grid_.start.end(), 0u);
   for (std::size_t slot = 0; slot < count; ++slot) grid_.start[cell_of_slot[slot] + 1]++;
   for (std::size_t cell = 0; cell + 1 < grid_.start.size(); ++cell) grid_.start[cell + 1] += grid_.start[cell];
-  std::copy(grid_.start.begin(), grid_.start.end() - 1, cell_fill_.begin());
-  for (std::size_t slot = 0; slot < count; ++slot) order[cell_fill_[cell_of_slot[slot]]++] = static_cast<std::uint32_t>(slot);
+  // Each cell's start is its fill pointer; afterwards it points at the next
+  // cell's start, so the starts move up by one cell.
+  for (std::size_t slot = 0; slot < count; ++slot) order[grid_.start[cell_of_slot[slot]]++] = static_cast<std::uint32_t>(slot);
+  for (std::size_t cell = grid_.start.size() - 2; cell > 0; --cell) grid_.start[cell] = grid_.start[cell - 1];
+  grid_.start[0] = 0;
   particles_.permute(order, impulse_storage_.get());
   if (density_is_state_) ParticleSet<Dim, Number>::reorder(density_count_, order, impulse_storage_.get());
   grid_.plan_slabs(omp_get_max_threads());
