@@ -55,7 +55,7 @@ inline void pairs_with(const ParticleSet<Dim, Number>& particles, const Geometry
 template <int Dim, class Number, class Body>
 inline void pairs_of_cell(const ParticleSet<Dim, Number>& particles, const CellGrid<Dim>& grid,
                           const Geometry<Dim, Number>& geometry, std::int64_t cell, Body& body) {
-  const auto* runs = grid.runs.data() + cell * CellGrid<Dim>::stencil;
+  const auto* runs = grid.runs.data() + cell * CellGrid<Dim>::forward;
   const int run_count = grid.run_count[cell];
   const std::uint32_t cell_end = grid.start[cell + 1];
   for (std::uint32_t a = grid.start[cell]; a < cell_end; ++a) {
@@ -70,7 +70,7 @@ inline void pairs_of_cell(const ParticleSet<Dim, Number>& particles, const CellG
         if (runs[k].wrap[axis] > 0) shifted[axis] -= geometry.extent[axis];
         else if (runs[k].wrap[axis] < 0) shifted[axis] += geometry.extent[axis];
       }
-      pairs_with(particles, geometry, shifted, a, grid.start[runs[k].first_cell], grid.start[runs[k].end_cell], body);
+      pairs_with(particles, geometry, shifted, a, grid.start[runs[k].first_cell], grid.start[runs[k].end_cell()], body);
     }
   }
 }

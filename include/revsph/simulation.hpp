@@ -23,6 +23,9 @@
 #include <csignal>
 #include <omp.h>
 #include <cstring>
+#include <limits>
+#include <memory>
+#include <span>
 #include <sstream>
 #include <type_traits>
 
@@ -100,7 +103,9 @@ private:
   // Undoes the last `steps` whole steps: flip, step, flip.
   void rewind(long long steps);
   std::int64_t most_energetic_particle() const; // fluid, largest kinetic energy
-  std::vector<std::uint32_t> slots_by_id() const;
+  // Slot of every id, in the pressure-factor storage (dead outside
+  // compute_forces): valid until the next compute_forces.
+  std::span<const std::uint32_t> slots_by_id() const;
 
   Scene scene_;
   EngineInfo info_;
@@ -128,15 +133,19 @@ private:
   Geometry<Dim, Number> geometry_;
   CellGrid<Dim> grid_;
   ParticleSet<Dim, Number> particles_;
-  std::vector<unsigned char> scratch_; // reorder buffer, one array's worth
-  std::vector<std::uint32_t> order_;
-  std::vector<std::int32_t> cell_of_slot_;
-  std::vector<std::uint32_t> cell_fill_;
   std::vector<std::int64_t> density_count_; // summation: recomputed at every force evaluation; continuity: the state
-  std::vector<double> pressure_factor_;
+  // Two per-particle buffers shared by phases that never overlap. The
+  // pressure factors live only from compute_pressure to compute_impulses;
+  // the rest of the time their storage holds the sort's cell index and
+  // order, or the id -> slot table. The impulses live from compute_impulses
+  // to the next sort, which reorders through their storage (and so leaves
+  // the forces invalid: every sort is followed by a compute_forces).
+  std::unique_ptr<std::byte[]> pressure_storage_; // 8 bytes a particle
+  std::unique_ptr<std::byte[]> impulse_storage_;  // Dim numbers a particle
+  double* pressure_factor_ = nullptr;             // P / rho^2, in pressure_storage_
   bool continuity_ = false;        // sph.density = "continuity"
   bool density_is_state_ = false;  // set once the continuity density has its start value
-  std::array<std::vector<Number>, Dim> impulse_;
+  std::array<Number*, Dim> impulse_{};            // in impulse_storage_
   bool forces_valid_ = false;
   FailureSlot failure_;
 
@@ -222,21 +231,24 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
   // step buffers are allocated, to keep the peak memory down.
   auto initial = std::make_unique<InitialParticles>(generate_particles(scene));
   const std::size_t count = initial->size();
+  if (count > std::numeric_limits<std::uint32_t>::max()) {
+    throw InputError(scene.source_path + ": " + std::to_string(count) + " particles; at most 2^32 - 1 are supported");
+  }
   particles_.resize(count);
   for (std::size_t i = 0; i < count; ++i) {
-    particles_.mass[i] = initial->mass[i];
     particles_.kind[i] = initial->kind[i];
-    particles_.id[i] = static_cast<std::int64_t>(i);
+    particles_.id[i] = static_cast<std::uint32_t>(i);
     (initial->kind[i] == Kind::fluid ? info_.fluid_particles : info_.wall_particles)++;
     for (int axis = 0; axis < Dim; ++axis) {
-      double q = (initial->position[i][axis] - box_lower_[axis]) / position_quantum_;
-      double p = initial->mass[i] * initial->velocity[i][axis] / momentum_quantum_;
+      double q = (initial->position[axis][i] - box_lower_[axis]) / position_quantum_;
+      double p = initial->velocity[axis].empty() ? 0.0 : initial->mass[i] * initial->velocity[axis][i] / momentum_quantum_;
       if (!Traits::from_real(q, particles_.position[axis][i]) || !Traits::from_real(p, particles_.momentum[axis][i])) {
         throw InputError(scene.source_path + ": lattice: particle " + std::to_string(i) +
                          " does not fit the " + width_name(lattice.width) + " lattice");
       }
     }
   }
+  particles_.mass.assign(std::move(initial->mass));
   info_.particle_mass = count ? particles_.mass[0] : 0.0;
   if (scene.terrain.enabled) {
     conveyed_ = initial->conveyed;
@@ -244,8 +256,8 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
     conveyed_depth_.assign(count, 0.0);
     for (std::size_t i = 0; i < count; ++i) {
       if (!conveyed_[i]) continue;
-      conveyed_x_[i] = initial->position[i][0];
-      conveyed_depth_[i] = initial->position[i][Dim - 1] - scene.terrain.elevation(initial->position[i][0]);
+      conveyed_x_[i] = initial->position[0][i];
+      conveyed_depth_[i] = initial->position[Dim - 1][i] - scene.terrain.elevation(initial->position[0][i]);
     }
   }
   // The same formula as during the run, so a roundtrip ends on the same bits.
@@ -262,48 +274,51 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
     if (initial->kind[i] != Kind::wall || (scene.terrain.enabled && initial->conveyed[i])) continue;
     for (int axis = 0; axis < Dim; ++axis) {
       const Number& q = particles_.position[axis][i];
-      if (initial->position[i][axis] < 0.0) wall_inner_lower_[axis] = std::max(wall_inner_lower_[axis], q);
-      if (initial->position[i][axis] > scene.size[axis]) wall_inner_upper_[axis] = std::min(wall_inner_upper_[axis], q);
+      if (initial->position[axis][i] < 0.0) wall_inner_lower_[axis] = std::max(wall_inner_lower_[axis], q);
+      if (initial->position[axis][i] > scene.size[axis]) wall_inner_upper_[axis] = std::min(wall_inner_upper_[axis], q);
     }
   }
   std::vector<double> hydrostatic_by_id = std::move(initial->hydrostatic_pressure);
   std::vector<double> entropy_by_id = std::move(initial->entropy);
   initial.reset();
 
-  order_.resize(count);
-  cell_of_slot_.resize(count);
-  cell_fill_.resize(grid_.cells());
   density_count_.resize(count);
-  pressure_factor_.resize(count);
-  for (int axis = 0; axis < Dim; ++axis) impulse_[axis].assign(count, Number(0));
+  // The sort's cell index and order (2 x 4 bytes) fit the pressure factor's
+  // 8; its reorder buffer (the widest array: a Number or 8 bytes) the impulses.
+  static_assert(Dim * sizeof(Number) >= sizeof(Number) && Dim * sizeof(Number) >= 8);
+  static_assert(std::is_trivially_destructible_v<Number>); // storage reused without destructors
+  pressure_storage_ = std::make_unique_for_overwrite<std::byte[]>(count * sizeof(double));
+  impulse_storage_ = std::make_unique_for_overwrite<std::byte[]>(count * Dim * sizeof(Number));
 
   // Per-particle constants from the initial SPH density on the lattice, so
   // the start state has the intended pressure everywhere, free surfaces and
   // walls included (the reference-density fix of Kincl & Pavelka 2023).
   sort_by_cell();
   compute_density();
-  for (std::size_t slot = 0; slot < count; ++slot) {
-    const double rho = static_cast<double>(density_count_[slot]) * density_quantum_;
-    switch (eos_.type) {
-    case EosType::liquid:
-      particles_.constant[slot] = rho - hydrostatic_by_id[particles_.id[slot]] / (eos_.sound_speed * eos_.sound_speed);
-      break;
-    case EosType::ideal_gas:
-      if (entropy_by_id.empty()) {
-        particles_.constant[slot] = scene.pressure / math::power(scene.density, eos_.gamma);
+  const bool per_particle_constant = eos_.type == EosType::liquid || (eos_.type == EosType::ideal_gas && !entropy_by_id.empty());
+  if (eos_.type == EosType::ideal_gas && !per_particle_constant) {
+    particles_.constant.assign_uniform(scene.pressure / math::power(scene.density, eos_.gamma));
+  }
+  if (eos_.type == EosType::isothermal) particles_.constant.assign_uniform(0.0);
+  if (per_particle_constant) {
+    std::vector<double> constant(count);
+    for (std::size_t slot = 0; slot < count; ++slot) {
+      const double rho = static_cast<double>(density_count_[slot]) * density_quantum_;
+      if (eos_.type == EosType::liquid) {
+        const double hydrostatic = hydrostatic_by_id.empty() ? 0.0 : hydrostatic_by_id[particles_.id[slot]];
+        constant[slot] = rho - hydrostatic / (eos_.sound_speed * eos_.sound_speed);
       } else if (particles_.kind[slot] == Kind::wall) {
         // Walls of the atmosphere: the background pressure at their own SPH
         // density. The outer layers see a truncated kernel (rho up to 34%
         // low) and with the profile's K they pulled on the gas once the
         // well-balancing term took the background away (docs/atmosphere.md).
         const double z = real_coordinate(slot, scene.dimension - 1);
-        particles_.constant[slot] = scene.atmosphere_pressure(z) / math::power(rho, eos_.gamma);
+        constant[slot] = scene.atmosphere_pressure(z) / math::power(rho, eos_.gamma);
       } else {
-        particles_.constant[slot] = entropy_by_id[particles_.id[slot]];
+        constant[slot] = entropy_by_id[particles_.id[slot]];
       }
-      break;
-    case EosType::isothermal: particles_.constant[slot] = 0.0; break;
     }
+    particles_.constant.assign(std::move(constant));
   }
   if (scene.density_method == DensityMethod::continuity) {
     // From here on the summation density at t = 0 is the state's start value.
@@ -467,20 +482,26 @@ void Simulation<Dim, Number>::with_kernel(Body&& body) const {
 template <int Dim, class Number>
 void Simulation<Dim, Number>::sort_by_cell() {
   const std::size_t count = particles_.size();
+  forces_valid_ = false; // the impulses' storage is the reorder buffer
+  std::int32_t* cell_of_slot = begin_lifetimes<std::int32_t>(pressure_storage_.get(), count);
+  std::uint32_t* order = begin_lifetimes<std::uint32_t>(pressure_storage_.get() + count * sizeof(std::int32_t), count);
 #pragma omp parallel for schedule(static)
   for (std::size_t slot = 0; slot < count; ++slot) {
     std::array<Number, Dim> q;
     for (int axis = 0; axis < Dim; ++axis) q[axis] = particles_.position[axis][slot];
-    cell_of_slot_[slot] = static_cast<std::int32_t>(grid_.cell_of(q));
+    cell_of_slot[slot] = static_cast<std::int32_t>(grid_.cell_of(q));
   }
   // Stable counting sort by cell.
   std::fill(grid_.start.begin(), grid_.start.end(), 0u);
-  for (std::size_t slot = 0; slot < count; ++slot) grid_.start[cell_of_slot_[slot] + 1]++;
+  for (std::size_t slot = 0; slot < count; ++slot) grid_.start[cell_of_slot[slot] + 1]++;
   for (std::size_t cell = 0; cell + 1 < grid_.start.size(); ++cell) grid_.start[cell + 1] += grid_.start[cell];
-  std::copy(grid_.start.begin(), grid_.start.end() - 1, cell_fill_.begin());
-  for (std::size_t slot = 0; slot < count; ++slot) order_[cell_fill_[cell_of_slot_[slot]]++] = static_cast<std::uint32_t>(slot);
-  particles_.permute(order_, scratch_);
-  if (density_is_state_) ParticleSet<Dim, Number>::reorder(density_count_, order_, scratch_);
+  // Each cell's start is its fill pointer; afterwards it points at the next
+  // cell's start, so the starts move up by one cell.
+  for (std::size_t slot = 0; slot < count; ++slot) order[grid_.start[cell_of_slot[slot]]++] = static_cast<std::uint32_t>(slot);
+  for (std::size_t cell = grid_.start.size() - 2; cell > 0; --cell) grid_.start[cell] = grid_.start[cell - 1];
+  grid_.start[0] = 0;
+  particles_.permute(order, impulse_storage_.get());
+  if (density_is_state_) ParticleSet<Dim, Number>::reorder(density_count_, order, impulse_storage_.get());
   grid_.plan_slabs(omp_get_max_threads());
 }
 
@@ -490,7 +511,7 @@ void Simulation<Dim, Number>::compute_density() {
   const std::size_t count = particles_.size();
   const double inverse_quantum = 1.0 / density_quantum_;
   with_kernel([&](const auto& kernel) {
-    DensitySummation<std::decay_t<decltype(kernel)>> term{kernel, particles_.mass.data(), inverse_quantum, density_count_.data()};
+    DensitySummation<std::decay_t<decltype(kernel)>> term{kernel, particles_.mass.view(), inverse_quantum, density_count_.data()};
 #pragma omp parallel for schedule(static)
     for (std::size_t a = 0; a < count; ++a) term.self(static_cast<std::uint32_t>(a));
     for_each_pair(particles_, grid_, geometry_, term);
@@ -500,6 +521,7 @@ void Simulation<Dim, Number>::compute_density() {
 template <int Dim, class Number>
 void Simulation<Dim, Number>::compute_pressure() {
   const std::size_t count = particles_.size();
+  pressure_factor_ = begin_lifetimes<double>(pressure_storage_.get(), count);
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < count; ++a) {
     const double rho = static_cast<double>(density_count_[a]) * density_quantum_;
@@ -513,12 +535,14 @@ void Simulation<Dim, Number>::compute_pressure() {
 template <int Dim, class Number>
 void Simulation<Dim, Number>::compute_impulses() {
   const std::size_t count = particles_.size();
-  for (int axis = 0; axis < Dim; ++axis) std::fill(impulse_[axis].begin(), impulse_[axis].end(), Number(0));
+  Number* first = reinterpret_cast<Number*>(impulse_storage_.get());
+  std::uninitialized_fill_n(first, Dim * count, Number(0));
+  for (int axis = 0; axis < Dim; ++axis) impulse_[axis] = std::launder(first) + axis * count;
   with_kernel([&](const auto& kernel) {
     using Kernel = std::decay_t<decltype(kernel)>;
     std::array<Number*, Dim> impulse;
-    for (int axis = 0; axis < Dim; ++axis) impulse[axis] = impulse_[axis].data();
-    PressureImpulse<Kernel, Number, Dim> term{kernel, particles_.mass.data(), pressure_factor_.data(), particles_.kind.data(),
+    for (int axis = 0; axis < Dim; ++axis) impulse[axis] = impulse_[axis];
+    PressureImpulse<Kernel, Number, Dim> term{kernel, particles_.mass.view(), pressure_factor_, particles_.kind.data(),
                                               particles_.id.data(), impulse_scale_, impulse, failure_};
     for_each_pair(particles_, grid_, geometry_, term);
   });
@@ -650,7 +674,7 @@ void Simulation<Dim, Number>::apply_continuity(double fraction, int sign) {
   auto apply = [&](double scale) {
     with_kernel([&](const auto& kernel) {
       ContinuityDensity<std::decay_t<decltype(kernel)>, Number, Dim> term{
-          kernel, particles_.mass.data(), momentum, particles_.id.data(), momentum_quantum_, scale, density_count_.data(), failure_};
+          kernel, particles_.mass.view(), momentum, particles_.id.data(), momentum_quantum_, scale, density_count_.data(), failure_};
       for_each_pair(particles_, grid_, geometry_, term);
     });
   };
@@ -824,10 +848,11 @@ std::int64_t Simulation<Dim, Number>::most_energetic_particle() const {
 }
 
 template <int Dim, class Number>
-std::vector<std::uint32_t> Simulation<Dim, Number>::slots_by_id() const {
-  std::vector<std::uint32_t> slot(particles_.size());
-  for (std::size_t a = 0; a < particles_.size(); ++a) slot[particles_.id[a]] = static_cast<std::uint32_t>(a);
-  return slot;
+std::span<const std::uint32_t> Simulation<Dim, Number>::slots_by_id() const {
+  const std::size_t count = particles_.size();
+  std::uint32_t* slot = begin_lifetimes<std::uint32_t>(pressure_storage_.get(), count);
+  for (std::size_t a = 0; a < count; ++a) slot[particles_.id[a]] = static_cast<std::uint32_t>(a);
+  return {slot, count};
 }
 
 template <int Dim, class Number>
@@ -1022,10 +1047,8 @@ void Simulation<Dim, Number>::import_state(const StateRecord& record) {
     if (record.id[id] != static_cast<std::int64_t>(id) || record.kind[id] > 1) throw InputError(where + ": particle ids or kinds are not those of the scene");
   }
   for (std::size_t a = 0; a < count; ++a) {
-    particles_.id[a] = static_cast<std::int64_t>(a);
+    particles_.id[a] = static_cast<std::uint32_t>(a);
     particles_.kind[a] = static_cast<Kind>(record.kind[a]);
-    particles_.mass[a] = record.mass[a];
-    particles_.constant[a] = record.constant[a];
     for (int axis = 0; axis < Dim; ++axis) {
       if constexpr (Traits::is_lattice) {
         const int128 q = record.position[axis][a];
@@ -1041,6 +1064,8 @@ void Simulation<Dim, Number>::import_state(const StateRecord& record) {
       }
     }
   }
+  particles_.mass.assign(record.mass);
+  particles_.constant.assign(record.constant);
   if (continuity_) {
     // The state's density, in counts: exact, since the snapshot's rho is a
     // count times the quantum.
