@@ -45,6 +45,19 @@ failed_file=$(ls walls/*_failed.h5 2>/dev/null | head -1)
 check "the _failed snapshot is readable" "$revsph" diff "$failed_file" "$failed_file"
 check "the _failed snapshot is the start state, bit for bit" "$revsph" diff walls/dam_break_coarse_000000000.h5 "$failed_file"
 
+# 5 times the scene's own dt (courant 0.1 -> 0.5) with yoshida4, whose edge
+# is 0.4 R/c: refused before the start by the dt estimate, and with the
+# estimate switched off stopped by the energy check once it blows up.
+five=(--threads 1 --steps 300 --no-output --set time.integrator=yoshida4 --set time.courant=0.5)
+"$revsph" run "$cases/dam_break_coarse.toml" "${five[@]}" > five_refused.out 2> five_refused.err
+check "5x dt, yoshida4: refused before the start (exit 2)" [ $? -eq 2 ]
+check "5x dt, yoshida4: the refusal names the limit" grep -q "0.4 R / c for yoshida4" five_refused.err
+"$revsph" run "$cases/dam_break_coarse.toml" "${five[@]}" --set time.check_stability=false > five.out 2> five.err
+code=$?
+grep -v '^  run:' five.err
+check "5x dt, yoshida4, estimate off: exit 3" [ $code -eq 3 ]
+check "5x dt, yoshida4, estimate off: stopped with the energy blow-up line" grep -q "run failed: energy blow-up: relative energy change" five.err
+
 # A stable run at the scene's dt does not trip it.
 "$revsph" run "$cases/dam_break_coarse.toml" --threads 1 --steps 300 --no-output --json > stable.json 2>/dev/null
 check "stable run: exit 0" [ $? -eq 0 ]
