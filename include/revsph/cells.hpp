@@ -60,6 +60,7 @@ struct CellGrid {
       // Slightly wider than R, so rounding of the cell index cannot drop a pair.
       double n = std::floor(extent_quanta[axis] / (support_quanta * (1.0 + 1e-9) + margin));
       count[axis] = std::max<std::int64_t>(1, static_cast<std::int64_t>(n));
+      cells_per_quantum[axis] = static_cast<double>(count[axis]) / extent_quanta[axis];
     }
     const std::int64_t total = cells();
     start.assign(total + 1, 0);
@@ -141,8 +142,14 @@ struct CellGrid {
     for (int axis = 0; axis < Dim; ++axis) {
       std::int64_t j;
       if constexpr (NumberTraits<Number>::is_lattice) {
-        int128 value = NumberTraits<Number>::widen(q[axis]);
-        j = static_cast<std::int64_t>(value * count[axis] / extent[axis]);
+        // floor(value * count / extent), exactly, without a 128-bit division
+        // (a library call, about a tenth of the sort): a double estimate,
+        // off by at most one, corrected with exact 128-bit products.
+        const int128 value = NumberTraits<Number>::widen(q[axis]);
+        const int128 scaled = value * count[axis];
+        j = static_cast<std::int64_t>(static_cast<double>(value) * cells_per_quantum[axis]);
+        while (j > 0 && static_cast<int128>(j) * extent[axis] > scaled) --j;
+        while (static_cast<int128>(j + 1) * extent[axis] <= scaled) ++j;
       } else {
         j = static_cast<std::int64_t>(std::floor(NumberTraits<Number>::to_double(q[axis]) * static_cast<double>(count[axis]) /
                                                  static_cast<double>(extent_real[axis])));
@@ -154,6 +161,7 @@ struct CellGrid {
     return linear;
   }
   std::array<double, Dim> extent_real{}; // box extent in state units, for the float reference
+  std::array<double, Dim> cells_per_quantum{}; // count / extent, the estimate cell_of corrects
 };
 
 } // namespace revsph

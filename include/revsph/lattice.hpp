@@ -33,8 +33,10 @@ inline double round_odd(double y) { return std::round(y); }
 // The same rounding straight into a native integer, for |y| < 2^(bits-1):
 // truncate (odd), then step away from zero when the exact remainder y - t
 // is at least one half (odd too). Avoids a libm call in the pair loop.
+// Always inlined: it sits in the pair loop, and out of line (as GCC left it
+// for int64) the call was 4% of a step.
 template <class T>
-inline T round_odd_to(double y) {
+[[gnu::always_inline]] inline T round_odd_to(double y) {
   if (std::fabs(y) < 4.0e18) {
     std::int64_t t = static_cast<std::int64_t>(y);
     const double remainder = y - static_cast<double>(t); // exact
@@ -55,7 +57,7 @@ struct NativeIntegerTraits {
   static constexpr int bits = sizeof(T) * 8;
   // 2^(bits-1): the largest magnitude a double may have and still convert.
   static constexpr double limit = bits == 32 ? 2147483648.0 : bits == 64 ? 9223372036854775808.0 : 1.7014118346046923e38;
-  static bool from_real(double y, T& out) {
+  [[gnu::always_inline]] static bool from_real(double y, T& out) {
     if (!(std::fabs(y) < limit)) return false; // also rejects NaN
     out = round_odd_to<T>(y);
     return true;
