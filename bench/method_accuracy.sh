@@ -6,14 +6,17 @@
 # (dt = T / n, n doubling), on one thread, and its final positions are
 # compared with a reference trajectory of the same scene and model (kernel,
 # support, density method): the double_double state, kahan_li6, at the finest n
-# of the sweep. A second reference at twice that n says how good the first
-# one is. Also recorded: the energy error max |E(t) - E0| / scale
+# of the sweep (twice that for the default model, where the high-order
+# integrators run). A second reference at twice its n says how good the
+# first one is. Also recorded: the energy error max |E(t) - E0| / scale
 # over the run (checked every 10 steps, the default). Roundtrip errors are in
 # bench/double_divergence.sh and the test suite, not here.
 #
 #   bash bench/method_accuracy.sh [REPEATS=3] [OUT=bench/results/method_accuracy.csv]
 #
-# ONLY=label runs one of the two scenes (dam_break_coarse, perturbed_box_64).
+# ONLY=label runs one of the two scenes (dam_break_coarse, perturbed_box_64);
+# FILTER=regex runs only the methods whose label matches (grep -E), and
+# APPEND=1 adds the rows to an existing OUT instead of starting it afresh.
 #
 # CSV schema (one row per run):
 #   scene, method (label), width, integrator, kernel, support_factor,
@@ -22,7 +25,7 @@
 #   energy_change_max (relative, from the run's energy checks every step),
 #   position_error_rms_m and position_error_max_m (fluid particles, against
 #   the reference), reference_error_rms_m (the reference against its twice
-#   finer twin), reversible (the summary's flag)
+#   finer twin), reversible (the summary's flag), particles
 # Charts: /usr/bin/python3 bench/plot_method_accuracy.py
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -33,7 +36,7 @@ python=/usr/bin/python3
 work=$(mktemp -d /tmp/revsph-accuracy.XXXXXX)
 trap 'rm -rf "$work"' EXIT
 mkdir -p "$(dirname "$out")"
-echo "scene,method,width,integrator,kernel,support_factor,density_method,steps,dt_s,time_s,wall_seconds,particle_steps_per_second,energy_change_max,position_error_rms_m,position_error_max_m,reference_error_rms_m,reversible" > "$out"
+[ "${APPEND:-0}" = 1 ] && [ -f "$out" ] || echo "scene,method,width,integrator,kernel,support_factor,density_method,steps,dt_s,time_s,wall_seconds,particle_steps_per_second,energy_change_max,position_error_rms_m,position_error_max_m,reference_error_rms_m,reversible,particles" > "$out"
 
 # scene file, label, T (s), base step count n0, extra --set for the scene
 scenes=(
@@ -49,6 +52,8 @@ methods=(
   "double leapfrog|lattice.width=\"double\""
   "int64 yoshida4|lattice.width=\"int64\" time.integrator=\"yoshida4\""
   "int64 kahan_li6|lattice.width=\"int64\" time.integrator=\"kahan_li6\""
+  "int64 kahan_li6 (dq 2^-40 m)|lattice.width=\"int64\" time.integrator=\"kahan_li6\" lattice.position_resolution=1e-12 lattice.velocity_resolution=1e-12 lattice.headroom_bits=4"
+  "int128 kahan_li6 (dq 2^-60 m)|lattice.width=\"int128\" time.integrator=\"kahan_li6\" lattice.position_resolution=1e-18 lattice.velocity_resolution=1e-18"
   "double kahan_li6|lattice.width=\"double\" time.integrator=\"kahan_li6\""
   "int64 leapfrog, Wendland R = 4 dr|lattice.width=\"int64\" kernel.support=4.0"
   "int64 leapfrog, cubic spline|lattice.width=\"int64\" kernel.type=\"cubic_spline\" kernel.support=3.0"
@@ -81,6 +86,7 @@ for entry in "${scenes[@]}"; do
   declare -A reference=() reference_error=()
   for entry_method in "${methods[@]}"; do
     IFS='|' read -r name sets_text <<<"$entry_method"
+    if [ -n "${FILTER:-}" ] && ! grep -Eq -- "$FILTER" <<<"$name"; then continue; fi
     read -r -a sets <<<"$sets_text"
     # The model: kernel, support and density (not width or integrator).
     model="summation"
@@ -91,14 +97,17 @@ for entry in "${scenes[@]}"; do
       model_sets=()
       for word in "${sets[@]}"; do case $word in kernel.*|sph.*) model_sets+=("$word");; esac; done
       key=$(echo "$model" | tr -c 'a-zA-Z0-9\n' '_')
-      for factor in 1 2; do
+      # The summation model, which the high-order runs use, gets a reference
+      # at twice the finest n (and its twin at four times); the others at n.
+      if [ "$model" = "summation" ]; then factors=(2 4); else factors=(1 2); fi
+      for factor in "${factors[@]}"; do
         steps=$((finest * factor))
         dt=$($python -c "print(repr($horizon / $steps))")
         run_once "$file" "$steps" "$dt" "$work/ref_${label}_${key}_$factor" "${scene_sets[@]}" "${model_sets[@]}" \
           lattice.width=\"double_double\" time.integrator=\"kahan_li6\" time.energy_check_every=100 > "$work/ref_${label}_${key}_$factor.json"
       done
-      reference[$model]=$(ls "$work/ref_${label}_${key}_1"/*.h5 | tail -1)
-      fine=$(ls "$work/ref_${label}_${key}_2"/*.h5 | tail -1)
+      reference[$model]=$(ls "$work/ref_${label}_${key}_${factors[0]}"/*.h5 | tail -1)
+      fine=$(ls "$work/ref_${label}_${key}_${factors[1]}"/*.h5 | tail -1)
       reference_error[$model]=$($python tools/trajectory_error.py "${reference[$model]}" "$fine" --field rms)
       echo "$label reference ($model): rms error against its twice finer twin ${reference_error[$model]} m" >&2
     fi
@@ -129,7 +138,7 @@ else:
 rate = int(d["particles"]) * int(steps) / wall if wall > 0 else float("nan")
 print(f"{label},{name.replace(',', ';')},{d['lattice']},{d['integrator']},{d['kernel']},{d['support_factor']},{d['density_method']},"
       f"{steps},{float(dt):.6e},{horizon},{wall:.4f},{rate:.4g},{d.get('energy_change_max', float('nan')):.3e},{rms},{peak},"
-      f"{reference_error},{d['reversible']}")
+      f"{reference_error},{d['reversible']},{d['particles']}")
 PY
       tail -1 "$out" >&2
     done

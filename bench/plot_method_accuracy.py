@@ -66,6 +66,7 @@ for panel, scene in zip(axes[0], scenes):
         if not good:
             continue
         panel.plot([g[0] for g in good], [g[1] for g in good], marker=markers[index % len(markers)],
+                   color=plt.cm.tab20(index % 20),
                    linestyle="-" if "double" not in method else "--", label=method.replace(";", ","))
         points += [(x, y, method, r) for x, y, r in good]
     front = pareto([(p[0], p[1], p[2], p[3]) for p in points])
@@ -75,16 +76,19 @@ for panel, scene in zip(axes[0], scenes):
     reversible_front = pareto([p for p in points if p[3]["reversible"] == "True"])
     panel.step([p[0] for p in reversible_front], [p[1] for p in reversible_front], where="post", color="tab:red",
                linewidth=1.0, linestyle="--", alpha=0.7, label="Pareto front of the reversible runs")
-    floor = [number(r["reference_error_rms_m"]) for r in mine if number(r["reference_error_rms_m"]) > 0]
-    if floor:
-        panel.axhline(max(floor), color="grey", linestyle=":", label="reference's own error (largest)")
+    # The floor of the scene's own model (the "int64 leapfrog" rows); kernel
+    # and density variants have references of their own (table below).
+    floor = [number(r["reference_error_rms_m"]) for r in mine if r["method"] == "int64 leapfrog"]
+    if floor and floor[0] > 0:
+        panel.axhline(floor[0], color="grey", linestyle=":", label="its reference's own error (scene's default model)")
     panel.set_xscale("log")
     panel.set_yscale("log")
     panel.set_xlabel("wall time, s (1 thread, median)")
     panel.set_ylabel("rms position error of the fluid at T against the double_double reference, m")
     horizon = mine[0]["time_s"]
-    panel.set_title(f"{scene}: positions at T = {horizon} s, n = {min(int(r['steps']) for r in mine)} to "
-                    f"{max(int(r['steps']) for r in mine)} steps")
+    particles = f", {mine[0]['particles']} particles" if mine[0].get("particles") else ""
+    panel.set_title(f"{scene}{particles}: positions at T = {horizon} s, n = {min(int(r['steps']) for r in mine)} to "
+                    f"{max(int(r['steps']) for r in mine)} steps", fontsize=10)
     panel.grid(True, which="both", alpha=0.3)
     panel.legend(fontsize=7, loc="best")
     print(f"\n{scene}: Pareto front of the reversible (lattice) runs: "
