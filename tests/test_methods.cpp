@@ -183,4 +183,12 @@ TEST_CASE("the double-double reference: the same trajectory as double, with far 
   CHECK(miss_quad < miss_double / 100);
 }
 
+TEST_CASE("a double-double state is not restarted from a snapshot, which keeps it to double precision only") {
+  auto first = make_engine(case_scene("dam_break_coarse", {"lattice.width=double_double"}));
+  first->advance(5);
+  const StateRecord state = first->export_state();
+  auto second = make_engine(case_scene("dam_break_coarse", {"lattice.width=double_double"}));
+  CHECK_THROWS_AS(second->import_state(state), InputError);
+}
+
 } // TEST_SUITE
