@@ -16,6 +16,15 @@ bool parse_kernel(const std::string& text, KernelType& type) {
 std::string kernel_name(KernelType type) {
   return type == KernelType::wendland_c2 ? "wendland_c2" : "cubic_spline";
 }
+bool parse_density_method(const std::string& text, DensityMethod& method) {
+  if (text == "summation") method = DensityMethod::summation;
+  else if (text == "continuity") method = DensityMethod::continuity;
+  else return false;
+  return true;
+}
+std::string density_method_name(DensityMethod method) {
+  return method == DensityMethod::summation ? "summation" : "continuity";
+}
 bool parse_eos(const std::string& text, EosType& type) {
   if (text == "liquid") type = EosType::liquid;
   else if (text == "ideal_gas") type = EosType::ideal_gas;
@@ -192,9 +201,7 @@ Scene read_scene(const toml::table& document, const std::string& source) {
 
   SectionReader sph = section("sph");
   std::string density_text = sph.text("density", "summation");
-  if (density_text == "summation") scene.density_method = DensityMethod::summation;
-  else if (density_text == "continuity") scene.density_method = DensityMethod::continuity;
-  else sph.fail("density", "unknown density method '" + density_text + "' (summation, continuity)");
+  if (!parse_density_method(density_text, scene.density_method)) sph.fail("density", "unknown density method '" + density_text + "' (summation, continuity)");
   sph.reject_unknown_keys();
 
   SectionReader material = section("material");

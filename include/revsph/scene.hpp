@@ -34,6 +34,8 @@ struct FluidBlock {
 enum class InitialVelocity { rest, uniform, taylor_green, random, sound_wave };
 
 enum class DensityMethod { summation, continuity };
+bool parse_density_method(const std::string& text, DensityMethod& method);
+std::string density_method_name(DensityMethod method);
 
 struct Scene {
   std::string name;

@@ -143,8 +143,9 @@ private:
   std::unique_ptr<std::byte[]> pressure_storage_; // 8 bytes a particle
   std::unique_ptr<std::byte[]> impulse_storage_;  // Dim numbers a particle
   double* pressure_factor_ = nullptr;             // P / rho^2, in pressure_storage_
-  bool continuity_ = false;        // sph.density = "continuity"
-  bool density_is_state_ = false;  // set once the continuity density has its start value
+  // sph.density = "continuity": density_count_ is then the state, set once
+  // (the summation density at t = 0) and advanced by apply_continuity.
+  bool continuity_ = false;
   std::array<Number*, Dim> impulse_{};            // in impulse_storage_
   bool forces_valid_ = false;
   FailureSlot failure_;
@@ -323,7 +324,6 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
   if (scene.density_method == DensityMethod::continuity) {
     // From here on the summation density at t = 0 is the state's start value.
     continuity_ = true;
-    density_is_state_ = true;
     info_.terms.push_back("continuity-equation density (classical WCSPH, thesis eq. 1.51a): rho is a state variable, "
                           "advanced by half a drift's worth before and after each drift in integer counts, so the step "
                           "stays reversible; it is not a function of the positions, so no Hamiltonian is conserved exactly");
@@ -501,13 +501,13 @@ void Simulation<Dim, Number>::sort_by_cell() {
   for (std::size_t cell = grid_.start.size() - 2; cell > 0; --cell) grid_.start[cell] = grid_.start[cell - 1];
   grid_.start[0] = 0;
   particles_.permute(order, impulse_storage_.get());
-  if (density_is_state_) ParticleSet<Dim, Number>::reorder(density_count_, order, impulse_storage_.get());
+  if (continuity_) ParticleSet<Dim, Number>::reorder(density_count_, order, impulse_storage_.get());
   grid_.plan_slabs(omp_get_max_threads());
 }
 
 template <int Dim, class Number>
 void Simulation<Dim, Number>::compute_density() {
-  if (density_is_state_) return; // continuity: advanced by apply_continuity, not recomputed
+  if (continuity_) return; // advanced by apply_continuity, not recomputed
   const std::size_t count = particles_.size();
   const double inverse_quantum = 1.0 / density_quantum_;
   with_kernel([&](const auto& kernel) {

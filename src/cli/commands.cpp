@@ -61,7 +61,7 @@ void add_common_json(JsonObject& json, const Session& session) {
       .add("integrator", integrator_name(session.scene.integrator))
       .add("kernel", kernel_name(session.scene.kernel))
       .add("support_factor", session.scene.support_factor)
-      .add("density_method", session.scene.density_method == DensityMethod::summation ? "summation" : "continuity")
+      .add("density_method", density_method_name(session.scene.density_method))
       .add("energy_tolerance", session.scene.energy_tolerance)
       .add("energy_check_every", session.scene.energy_check_every)
       .add("peak_rss_bytes", peak_rss_bytes())
