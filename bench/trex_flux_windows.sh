@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
-# The T-REX metrics hour by hour, beside the flux linear theory itself can
-# have delivered by then (issue 4): for each one-hour window of a run's
-# snapshots, tools/mountain_waves.py (w against the hydrostatic solution,
-# M(z)/M_L) and tools/flux_arrival.py (the group-velocity arrival fraction
-# averaged over the same snapshot times). Writes the window's profile to
-# bench/results/trex_profile_dr500_from_<start>s.csv.
+# The T-REX metrics hour by hour, beside linear theory's own start-up
+# (issue 4): for each one-hour window of a run's snapshots,
+# tools/mountain_waves.py (w against the hydrostatic solution, M(z)/M_L),
+# tools/linear_transient.py (the linear initial-value problem with the
+# run's sponge, M/M_L averaged over the same snapshot times) and
+# tools/flux_arrival.py (the group-velocity estimate). Writes the window's
+# profile to bench/results/trex_profile_<NAME>_from_<start>s.csv.
 #
-#   bash bench/trex_flux_windows.sh RUN_DIR [START_S=14400] [END_S=28800]
+#   bash bench/trex_flux_windows.sh RUN_DIR [START_S=14400] [END_S=28800] [NAME=dr500]
 #
 # A 4 h run continued to 8 h: build/revsph run --restart
 # bench/results/trex_runs/dr500_quiet/trex_baseline_000022822.h5 --until 28800
@@ -16,7 +17,24 @@ cd "$(dirname "$0")/.."
 run=$1
 start=${2:-14400}
 end=${3:-28800}
+name=${4:-dr500}
 python=/usr/bin/python3
+first=$(ls "$run"/trex_baseline_0*.h5 | head -1)
+# The run's sponge rate and spacing, from the scene stored in its snapshots (overrides last).
+read -r rate spacing < <($python - "$first" <<'PY'
+import h5py, sys, tomllib
+f = h5py.File(sys.argv[1], "r")
+scene = tomllib.loads(f.attrs["scene_toml"].decode())
+rate = scene.get("sponge", {}).get("rate", 0.005)
+spacing = scene["particles"]["spacing"]
+for line in f.attrs["scene_overrides"].decode().splitlines():
+    key, _, value = line.partition("=")
+    if key.strip() == "sponge.rate": rate = float(value)
+    if key.strip() == "particles.spacing": spacing = float(value)
+print(rate, spacing)
+PY
+)
+echo "run $run: sponge rate $rate 1/s, spacing $spacing m"
 for ((from = start; from < end; from += 3600)); do
   to=$((from + 3600))
   files=$($python - "$run" "$from" "$to" <<'PY'
@@ -27,9 +45,11 @@ print(" ".join(p for p in paths if low - 10 <= float(h5py.File(p, "r").attrs["ti
 PY
 )
   times=$($python -c "import h5py, sys; print(' '.join(str(round(float(h5py.File(p, 'r').attrs['time']))) for p in sys.argv[1:]))" $files)
-  profile=bench/results/trex_profile_dr500_from_${from}s.csv
+  profile=bench/results/trex_profile_${name}_from_${from}s.csv
   echo "window $from-$to s, snapshots at $times s"
-  $python tools/mountain_waves.py $files --spacing 500 --json --profile-csv "$profile" |
-    $python -c "import json, sys; m = json.load(sys.stdin); print('  mean M/M_L {:.3f} (min {:.3f}, max {:.3f}), w correlation {:.3f}, peak ratio {:.3f}'.format(m['M_over_ML_mean_1km_to_zb'], m['M_over_ML_min_1km_to_zb'], m['M_over_ML_max_1km_to_zb'], m['w_pattern_correlation'], m['w_peak_ratio']))"
-  $python tools/flux_arrival.py --times $times --heights 1000 6500 10000 15000 19000 --profile "$profile" | tail -5 | sed 's/^/  z, arrived, measured: /'
+  $python tools/mountain_waves.py $files --spacing "$spacing" --json --profile-csv "$profile" |
+    $python -c "import json, sys; m = json.load(sys.stdin); print('  model: mean M/M_L {:.3f} (min {:.3f}, max {:.3f}), w correlation {:.3f}, peak ratio {:.3f}'.format(m['M_over_ML_mean_1km_to_zb'], m['M_over_ML_min_1km_to_zb'], m['M_over_ML_max_1km_to_zb'], m['w_pattern_correlation'], m['w_peak_ratio']))"
+  $python tools/linear_transient.py --times $times --sponge-rate "$rate" --heights 1000 6500 10000 15000 19000 --profile "$profile" |
+    sed -n '2p;4,$p' | sed 's/^# /  linear initial-value: /; s/^\([0-9]\)/  z, linear, model: \1/'
+  $python tools/flux_arrival.py --times $times --heights 1000 6500 10000 15000 19000 | tail -5 | sed 's/^/  z, arrival estimate: /'
 done

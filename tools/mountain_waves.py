@@ -82,6 +82,22 @@ def wrap(dx, period):
     return (dx + 0.5 * period) % period - 0.5 * period
 
 
+def transient_w(args, cx, cz, times):
+    """Linear w on the bin centres and M(z)/M_L, averaged over the snapshot
+    times, from the initial-value problem (impulsive start at t = 0)."""
+    from linear_transient import Transient
+    model = Transient(flow=args.flow, height=args.height, half_width=args.half_width, crest=args.crest,
+                      period=args.period, sponge_bottom=args.sponge_bottom, sponge_rate=args.sponge_rate)
+    w = np.zeros((len(cx), len(cz)))
+    flux = np.zeros_like(model.z)
+    for t in sorted(times):
+        model.advance(t, 5.0)
+        field = model.w_field(cx + args.crest)
+        w += np.array([np.interp(cz, model.z, column) for column in field.T])
+        flux += model.flux() / model.drag
+    return w / len(times), (model.z, flux / len(times))
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("snapshots", nargs="*")
@@ -92,8 +108,12 @@ def main():
     p.add_argument("--half-width", type=float, default=10000.0)
     p.add_argument("--sponge-bottom", type=float, default=19000.0)
     p.add_argument("--spacing", type=float, default=500.0, help="particle spacing (volume dr^2), m")
-    p.add_argument("--form", choices=["hydrostatic", "nonhydrostatic"], default="hydrostatic")
-    p.add_argument("--band", type=float, default=500.0, help="height band of M(z), m")
+    p.add_argument("--form", choices=["hydrostatic", "nonhydrostatic", "transient"], default="hydrostatic",
+                   help="linear w to compare with: steady hydrostatic (Queney), steady nonhydrostatic, or the "
+                        "nonhydrostatic initial-value problem at the snapshot times (tools/linear_transient.py)")
+    p.add_argument("--sponge-rate", type=float, default=0.005, help="alpha, 1/s, for --form transient")
+    p.add_argument("--band", type=float, help="height band of M(z), m; default the spacing, so that each band holds "
+                   "the same number of particle layers (500 m bands on 400 m layers alternate one and two)")
     p.add_argument("--bin-x", type=float, default=2000.0)
     p.add_argument("--bin-z", type=float, default=500.0)
     p.add_argument("--window", type=float, default=40000.0, help="|x - crest| for the w comparison, m")
@@ -102,7 +122,7 @@ def main():
     p.add_argument("--json", action="store_true")
     p.add_argument("--points", nargs=2, type=float, metavar=("X", "Z"))
     args = p.parse_args()
-    linear = Linear(args.flow, args.height, args.half_width, form=args.form)
+    linear = Linear(args.flow, args.height, args.half_width, form="nonhydrostatic" if args.form == "transient" else args.form)
 
     if args.points:
         u, w = linear.velocities(np.array([args.points[0]]), np.array([args.points[1]]))
@@ -112,6 +132,8 @@ def main():
         sys.exit("give snapshots, or --points X Z")
 
     volume = args.spacing ** 2
+    if args.band is None:
+        args.band = args.spacing
     bands = np.arange(0.0, 26000.0 + 1e-9, args.band)
     centres = 0.5 * (bands[1:] + bands[:-1])
     flux = np.zeros(len(centres))
@@ -142,7 +164,11 @@ def main():
     cx, cz = 0.5 * (ex[1:] + ex[:-1]), 0.5 * (ez[1:] + ez[:-1])
     X, Z = np.meshgrid(cx, cz, indexing="ij")
     w_model = np.where(counts > 0, w_sum / np.maximum(counts, 1), np.nan)
-    _, w_lin = linear.velocities(X, Z)
+    linear_flux = None
+    if args.form == "transient":
+        w_lin, linear_flux = transient_w(args, cx, cz, times)
+    else:
+        _, w_lin = linear.velocities(X, Z)
     good = np.isfinite(w_model)
     a, b = w_model[good], w_lin[good]
     correlation = float(np.corrcoef(a, b)[0, 1])
@@ -173,7 +199,10 @@ def main():
             ax.set_ylabel("z (km)")
             ax.set_title(title)
         fig.colorbar(mesh, ax=axes[:2], shrink=0.85)
-        axes[2].plot(ratio, centres / 1000, "k.-")
+        axes[2].plot(ratio, centres / 1000, "k.-", label="revsph")
+        if linear_flux is not None:
+            axes[2].plot(linear_flux[1], linear_flux[0] / 1000, "b-", label="linear, same times")
+            axes[2].legend(fontsize=8, loc="lower left")
         axes[2].axvspan(0.9, 1.1, color="0.85")
         axes[2].axhline(args.sponge_bottom / 1000, color="r", lw=0.8)
         axes[2].set_xlabel("M(z) / M_L")
