@@ -381,7 +381,7 @@ Scene read_scene(const toml::table& document, const std::string& source) {
     if (!(scene.sponge.bottom >= 0 && scene.sponge.bottom < scene.sponge.top)) {
       sponge.fail("bottom", "must lie in [0, domain height)");
     }
-    scene.sponge.rate = sponge.number("rate", 0.03);
+    scene.sponge.rate = sponge.number("rate", 0.005);  // least reflective for the T-REX ridge (docs/mountain-waves.md)
     check_positive(sponge, "rate", scene.sponge.rate);
     if (scene.sponge.rate * scene.time_step() >= 1.0) sponge.fail("rate", "rate x dt must stay below 1");
     if (!scene.isothermal_atmosphere) sponge.fail("rate", "a sponge needs initial.stratification = \"isothermal\"");

@@ -28,3 +28,7 @@ add_test(NAME cli_roundtrip_and_threads COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}
 add_test(NAME cli_output_restart_signals COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_output.sh $<TARGET_FILE:revsph> ${CMAKE_SOURCE_DIR}/cases)
 add_test(NAME cli_atmosphere COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_atmosphere.sh $<TARGET_FILE:revsph> ${CMAKE_SOURCE_DIR}/cases)
 add_test(NAME cli_stability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_stability.sh $<TARGET_FILE:revsph> ${CMAKE_SOURCE_DIR}/cases)
+# The linear reference of the mountain-wave figures (docs/mountain-waves.md):
+# free-mode dispersion, steady flux against its closed form, the
+# initial-value flux settling at the steady one.
+add_test(NAME linear_theory COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/linear_transient.py --self-check)
