@@ -49,6 +49,8 @@ PY
   echo "window $from-$to s, snapshots at $times s"
   $python tools/mountain_waves.py $files --spacing "$spacing" --json --profile-csv "$profile" |
     $python -c "import json, sys; m = json.load(sys.stdin); print('  model: mean M/M_L {:.3f} (min {:.3f}, max {:.3f}), w correlation {:.3f}, peak ratio {:.3f}'.format(m['M_over_ML_mean_1km_to_zb'], m['M_over_ML_min_1km_to_zb'], m['M_over_ML_max_1km_to_zb'], m['w_pattern_correlation'], m['w_peak_ratio']))"
+  $python tools/mountain_waves.py $files --spacing "$spacing" --json --form transient --sponge-rate "$rate" |
+    $python -c "import json, sys; m = json.load(sys.stdin); print('  w against the linear initial-value solution: correlation {:.3f}, relative rms error {:.3f}, peak ratio {:.3f}'.format(m['w_pattern_correlation'], m['w_relative_rms_error'], m['w_peak_ratio']))"
   $python tools/linear_transient.py --times $times --sponge-rate "$rate" --heights 1000 6500 10000 15000 19000 --profile "$profile" |
     sed -n '2p;4,$p' | sed 's/^# /  linear initial-value: /; s/^\([0-9]\)/  z, linear, model: \1/'
   $python tools/flux_arrival.py --times $times --heights 1000 6500 10000 15000 19000 | tail -5 | sed 's/^/  z, arrival estimate: /'

@@ -7,7 +7,8 @@
 # Schema: spacing_m, particles, dt_s, steps, wall_s (run, relaxation
 # included), particle_steps_per_s, max_speed_run_m_per_s, then the tool's
 # M_over_ML_{min,max,mean}_1km_to_zb, w_pattern_correlation,
-# w_relative_rms_error, w_peak_ratio.
+# w_relative_rms_error, w_peak_ratio, and the run's sponge rate (1/s, from
+# the scene stored in its snapshots).
 # Usage: bash bench/trex_resolution.sh SPACING_M [EXISTING_RUN_DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -20,22 +21,26 @@ if [ -z "${2:-}" ]; then
     --set "particles.spacing=$spacing" --set "output.directory=\"$dir\"" --json > "$dir/summary.json" 2>/dev/null
 fi
 summary=$(tail -1 "$dir/summary.json")
-# Snapshots at or after 3 h.
+# Snapshots of the hour from 3 h to 4 h (a longer run's later ones are left out).
 last_hour=$($python - "$dir" <<'PY'
 import glob, h5py, sys
 paths = sorted(glob.glob(sys.argv[1] + "/trex_baseline_*.h5"))
-print(" ".join(p for p in paths if float(h5py.File(p, "r").attrs["time"]) >= 10790.0))
+print(" ".join(p for p in paths if 10790.0 <= float(h5py.File(p, "r").attrs["time"]) <= 14410.0))
 PY
 )
 metrics=$($python tools/mountain_waves.py $last_hour --spacing "$spacing" --json \
   --profile-csv "bench/results/trex_profile_dr$spacing.csv" --plot "docs/figures/trex_w_dr$spacing.png")
 out=bench/results/trex_resolution.csv
 [ -f "$out" ] || echo "spacing_m,particles,dt_s,steps,wall_s,particle_steps_per_s,max_speed_run_m_per_s,M_over_ML_min,M_over_ML_max,M_over_ML_mean,w_correlation,w_rms_error,w_peak_ratio" > "$out"
-$python - "$summary" "$metrics" "$spacing" >> "$out" <<'PY'
-import json, sys
+$python - "$summary" "$metrics" "$spacing" $last_hour >> "$out" <<'PY'
+import h5py, json, sys, tomllib
 s, m, spacing = json.loads(sys.argv[1]), json.loads(sys.argv[2]), sys.argv[3]
+stored = h5py.File(sys.argv[4], "r").attrs
+rate = tomllib.loads(stored["scene_toml"].decode()).get("sponge", {}).get("rate", 0.005)
+for line in stored["scene_overrides"].decode().splitlines():
+    if line.partition("=")[0].strip() == "sponge.rate": rate = float(line.partition("=")[2])
 print(f"{spacing},{s['particles']},{s['dt']:.6g},{s['steps_done']},{s['wall_seconds']:.1f},{s['particle_steps_per_second']:.4g},"
       f"{s['max_speed_run']:.4g},{m['M_over_ML_min_1km_to_zb']:.4f},{m['M_over_ML_max_1km_to_zb']:.4f},"
-      f"{m['M_over_ML_mean_1km_to_zb']:.4f},{m['w_pattern_correlation']:.4f},{m['w_relative_rms_error']:.4f},{m['w_peak_ratio']:.4f}")
+      f"{m['M_over_ML_mean_1km_to_zb']:.4f},{m['w_pattern_correlation']:.4f},{m['w_relative_rms_error']:.4f},{m['w_peak_ratio']:.4f},{rate:g}")
 PY
 tail -1 "$out"
