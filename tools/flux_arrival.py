@@ -25,11 +25,12 @@ Prints, per height, the arrived fraction averaged over the given times
 M/M_L of a profile CSV (tools/mountain_waves.py --profile-csv) if given.
 """
 import argparse
-import csv
 import json
 import math
 
 import numpy as np
+
+import flux_profile
 
 G, CP, T0 = 9.81, 1004.675, 250.0
 
@@ -56,24 +57,17 @@ def main():
     p.add_argument("--json", action="store_true")
     args = p.parse_args()
     buoyancy = G / math.sqrt(CP * args.temperature)
-    measured = {}
-    if args.profile:
-        for row in csv.DictReader(open(args.profile)):
-            measured[float(row["z_m"])] = float(row["M_over_ML"])
+    measured = flux_profile.read(args.profile)
     rows = []
     for z in args.heights:
         fraction = float(np.mean([arrived_fraction(z, t, args.flow, args.half_width, buoyancy, args.form) for t in args.times]))
-        near = [v for zz, v in measured.items() if abs(zz - z) <= 500.0]
-        rows.append({"z_m": z, "arrived_fraction": fraction, "measured_M_over_ML": float(np.mean(near)) if near else None})
+        rows.append({"z_m": z, "arrived_fraction": fraction, "measured_M_over_ML": flux_profile.near(measured, z)})
     if args.json:
         print(json.dumps(rows))
         return
     print(f"# N = {buoyancy:.5f} 1/s, U = {args.flow} m/s, a = {args.half_width} m, {args.form}, "
           f"times {', '.join(f'{t:g}' for t in args.times)} s")
-    print("z_m,arrived_fraction" + (",measured_M_over_ML (mean of bands within 500 m)" if measured else ""))
-    for row in rows:
-        extra = f",{row['measured_M_over_ML']:.3f}" if row["measured_M_over_ML"] is not None else ""
-        print(f"{row['z_m']:.0f},{row['arrived_fraction']:.3f}{extra}")
+    flux_profile.print_rows(rows, "arrived_fraction", measured)
 
 
 if __name__ == "__main__":

@@ -38,7 +38,6 @@ bands within 500 m (tools/mountain_waves.py --profile-csv), if given.
 mode, and the flux settling at the steady drag) and exits 1 if one fails.
 """
 import argparse
-import csv
 import json
 import math
 import sys
@@ -46,6 +45,8 @@ import sys
 import numpy as np
 from scipy.fft import dst, idst
 from scipy.linalg import solve_banded
+
+import flux_profile
 
 R, CP, G, T0, RHO0 = 287.05, 1004.675, 9.81, 250.0, 1.393
 
@@ -240,15 +241,9 @@ def main():
     if not args.times:
         sys.exit("linear_transient.py: give --times (s after the start), --steady or --self-check")
     ratio = windowed_flux(model, args.times, args.dt)
-    measured = {}
-    if args.profile:
-        for row in csv.DictReader(open(args.profile)):
-            measured[float(row["z_m"])] = float(row["M_over_ML"])
-    rows = []
-    for z in args.heights:
-        near = [v for zz, v in measured.items() if abs(zz - z) <= 500.0]
-        rows.append({"z_m": z, "linear_M_over_ML": float(np.interp(z, model.z, ratio)),
-                     "measured_M_over_ML": float(np.mean(near)) if near else None})
+    measured = flux_profile.read(args.profile)
+    rows = [{"z_m": z, "linear_M_over_ML": float(np.interp(z, model.z, ratio)),
+             "measured_M_over_ML": flux_profile.near(measured, z)} for z in args.heights]
     band = (model.z >= 1000.0) & (model.z <= args.sponge_bottom)
     if args.json:
         print(json.dumps({"rows": rows, "linear_mean_1km_to_zb": float(ratio[band].mean()),
@@ -257,10 +252,7 @@ def main():
     print(f"# linear initial-value problem, {args.form}: N = {model.N:.5f} 1/s, U = {args.flow} m/s, "
           f"M_L = {model.drag:.1f} N/m, times {', '.join(f'{t:g}' for t in args.times)} s")
     print(f"# mean M/M_L over 1 km to z_b: {ratio[band].mean():.3f} (min {ratio[band].min():.3f})")
-    print("z_m,linear_M_over_ML" + (",measured_M_over_ML (mean of bands within 500 m)" if measured else ""))
-    for row in rows:
-        extra = f",{row['measured_M_over_ML']:.3f}" if row["measured_M_over_ML"] is not None else ""
-        print(f"{row['z_m']:.0f},{row['linear_M_over_ML']:.3f}{extra}")
+    flux_profile.print_rows(rows, "linear_M_over_ML", measured)
 
 
 if __name__ == "__main__":
