@@ -20,18 +20,14 @@ end=${3:-28800}
 name=${4:-dr500}
 python=/usr/bin/python3
 first=$(ls "$run"/trex_baseline_0*.h5 | head -1)
-# The run's sponge rate and spacing, from the scene stored in its snapshots (overrides last).
+# The run's sponge rate and spacing, from the scene stored in its snapshots.
 read -r rate spacing < <($python - "$first" <<'PY'
-import h5py, sys, tomllib
-f = h5py.File(sys.argv[1], "r")
-scene = tomllib.loads(f.attrs["scene_toml"].decode())
-rate = scene.get("sponge", {}).get("rate", 0.005)
-spacing = scene["particles"]["spacing"]
-for line in f.attrs["scene_overrides"].decode().splitlines():
-    key, _, value = line.partition("=")
-    if key.strip() == "sponge.rate": rate = float(value)
-    if key.strip() == "particles.spacing": spacing = float(value)
-print(rate, spacing)
+import sys
+sys.path.insert(0, "tools")
+import h5py
+from snapshot_scene import scene_of
+scene = scene_of(h5py.File(sys.argv[1], "r"))
+print(scene.get("sponge", {}).get("rate", 0.005), scene["particles"]["spacing"])
 PY
 )
 echo "run $run: sponge rate $rate 1/s, spacing $spacing m"

@@ -33,12 +33,11 @@ metrics=$($python tools/mountain_waves.py $last_hour --spacing "$spacing" --json
 out=bench/results/trex_resolution.csv
 [ -f "$out" ] || echo "spacing_m,particles,dt_s,steps,wall_s,particle_steps_per_s,max_speed_run_m_per_s,M_over_ML_min,M_over_ML_max,M_over_ML_mean,w_correlation,w_rms_error,w_peak_ratio" > "$out"
 $python - "$summary" "$metrics" "$spacing" $last_hour >> "$out" <<'PY'
-import h5py, json, sys, tomllib
+import h5py, json, sys
+sys.path.insert(0, "tools")
+from snapshot_scene import scene_of
 s, m, spacing = json.loads(sys.argv[1]), json.loads(sys.argv[2]), sys.argv[3]
-stored = h5py.File(sys.argv[4], "r").attrs
-rate = tomllib.loads(stored["scene_toml"].decode()).get("sponge", {}).get("rate", 0.005)
-for line in stored["scene_overrides"].decode().splitlines():
-    if line.partition("=")[0].strip() == "sponge.rate": rate = float(line.partition("=")[2])
+rate = scene_of(h5py.File(sys.argv[4], "r")).get("sponge", {}).get("rate", 0.005)
 print(f"{spacing},{s['particles']},{s['dt']:.6g},{s['steps_done']},{s['wall_seconds']:.1f},{s['particle_steps_per_second']:.4g},"
       f"{s['max_speed_run']:.4g},{m['M_over_ML_min_1km_to_zb']:.4f},{m['M_over_ML_max_1km_to_zb']:.4f},"
       f"{m['M_over_ML_mean_1km_to_zb']:.4f},{m['w_pattern_correlation']:.4f},{m['w_relative_rms_error']:.4f},{m['w_peak_ratio']:.4f},{rate:g}")

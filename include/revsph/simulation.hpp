@@ -286,7 +286,7 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
   density_count_.resize(count);
   // The sort's cell index and order (2 x 4 bytes) fit the pressure factor's
   // 8; its reorder buffer (the widest array: a Number or 8 bytes) the impulses.
-  static_assert(Dim * sizeof(Number) >= sizeof(Number) && Dim * sizeof(Number) >= 8);
+  static_assert(Dim * sizeof(Number) >= 8);
   static_assert(std::is_trivially_destructible_v<Number>); // storage reused without destructors
   pressure_storage_ = std::make_unique_for_overwrite<std::byte[]>(count * sizeof(double));
   impulse_storage_ = std::make_unique_for_overwrite<std::byte[]>(count * Dim * sizeof(Number));
@@ -540,10 +540,8 @@ void Simulation<Dim, Number>::compute_impulses() {
   for (int axis = 0; axis < Dim; ++axis) impulse_[axis] = std::launder(first) + axis * count;
   with_kernel([&](const auto& kernel) {
     using Kernel = std::decay_t<decltype(kernel)>;
-    std::array<Number*, Dim> impulse;
-    for (int axis = 0; axis < Dim; ++axis) impulse[axis] = impulse_[axis];
     PressureImpulse<Kernel, Number, Dim> term{kernel, particles_.mass.view(), pressure_factor_, particles_.kind.data(),
-                                              particles_.id.data(), impulse_scale_, impulse, failure_};
+                                              particles_.id.data(), impulse_scale_, impulse_, failure_};
     for_each_pair(particles_, grid_, geometry_, term);
   });
   // Gravity: a constant impulse per particle, m g dt/2 rounded once (with
