@@ -2,6 +2,12 @@
 // own entropy constant gives the isothermal profile and its buoyancy
 // frequency N = g / sqrt(cp T0).
 #include "helpers.hpp"
+#include "revsph/conveyor.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <stdexcept>
 
 #include <doctest/doctest.h>
 
@@ -41,4 +47,74 @@ TEST_CASE("the atmosphere's free run is bit-reversible") {
   CHECK(roundtrip(*engine, 300).exact);
 }
 
+TEST_CASE("a conveyed wall particle takes the t = 0 values of the place it has reached") {
+  // Two layers of four columns, spacing 1 m, a 4 m channel; ids out of order.
+  std::vector<WallConveyor::Site> sites;
+  for (std::size_t row = 0; row < 2; ++row) {
+    for (std::size_t column = 0; column < 4; ++column) {
+      const double value = 10.0 * static_cast<double>(row) + static_cast<double>(column);
+      sites.push_back({7 - (row * 4 + column), column + 0.5, -0.5 - static_cast<double>(row), 1.0 + value, 100.0 + value});
+    }
+  }
+  const WallConveyor conveyor(sites, 8, 1.0, 4.0);
+  // id 7 is row 0, column 0; id 2 is row 1, column 1.
+  CHECK(conveyor.at(7, 0.0).mass == 1.0);
+  CHECK(conveyor.at(2, 0.0).constant == 111.0);
+  CHECK(conveyor.at(7, 2.0).mass == 3.0);          // two columns on
+  CHECK(conveyor.at(7, 3.0).mass == 4.0);
+  CHECK(conveyor.at(7, 4.0).mass == 1.0);          // once round the channel
+  CHECK(conveyor.at(7, -1.0).mass == 4.0);         // backward, wrapped
+  CHECK(conveyor.at(2, 0.25).mass == doctest::Approx(0.75 * 12.0 + 0.25 * 13.0));
+  CHECK(conveyor.at(2, 2.5).constant == doctest::Approx(0.5 * 113.0 + 0.5 * 110.0)); // between the last and first column
+  sites.pop_back();
+  CHECK_THROWS_AS(WallConveyor(sites, 8, 1.0, 4.0), std::logic_error); // a gap in a layer
+}
+
+TEST_CASE("conveyed over the ridge, the ground's wall keeps the rest pressure of the place it reaches") {
+  // A 60 km channel at dr = 1 km with the T-REX ridge. Conveyed with the
+  // values it had at t = 0, a wall particle lifted by dh stood up to
+  // 17 Pa/m x dh off the rest pressure of its new place
+  // (docs/mountain-waves.md); with the values of the place it differs from
+  // it only by what the moving gas above does to its density.
+  const double spacing = 1000.0;
+  const Scene scene = case_scene("trex_baseline", {"domain.size=[60000.0,26000.0]", "terrain.crest=30000.0",
+                                                   "particles.spacing=1000.0", "initial.relaxation_steps=200"});
+  auto engine = make_engine(scene);
+  const auto ground_wall = [&](const StateRecord& state, std::size_t i) { return state.kind[i] == 1 && state.x[1][i] < 13000.0; };
+  const auto layer = [&](const StateRecord& state, std::size_t i) {
+    return std::llround(state.x[1][i] - scene.terrain.elevation(state.x[0][i]));
+  };
+  // The rest pressure at t = 0 by layer and column.
+  const StateRecord start = engine->export_state();
+  const std::size_t columns = 60;
+  std::map<long long, std::vector<double>> rest;
+  for (std::size_t i = 0; i < start.size(); ++i) {
+    if (!ground_wall(start, i)) continue;
+    auto& row = rest[layer(start, i)];
+    row.resize(columns);
+    row[static_cast<std::size_t>(std::llround(start.x[0][i] / spacing - 0.5))] = start.pressure[i];
+  }
+  REQUIRE(rest.size() == 4);
+  engine->advance(400); // 10 km of conveying: a wall particle is lifted or lowered by up to 67 m
+  const StateRecord later = engine->export_state();
+  double worst = 0, worst_deep = 0; // all four layers; the two more than 2 dr down
+  for (std::size_t i = 0; i < later.size(); ++i) {
+    if (!ground_wall(later, i)) continue;
+    const double place = later.x[0][i] / spacing - 0.5;
+    const double whole = std::floor(place);
+    const std::size_t here = static_cast<std::size_t>((static_cast<long long>(whole) + 60) % 60);
+    const auto& row = rest.at(layer(later, i));
+    const double expected = (1.0 - (place - whole)) * row[here] + (place - whole) * row[(here + 1) % columns];
+    worst = std::max(worst, std::abs(later.pressure[i] - expected));
+    if (layer(later, i) < -2 * spacing) worst_deep = std::max(worst_deep, std::abs(later.pressure[i] - expected));
+  }
+  MESSAGE("ground wall after 10 km: largest |P - rest P of the place| = ", worst, " Pa, ", worst_deep,
+          " Pa more than 2 dr down");
+  // Flat-ground values gave 1327 Pa here. The deep layers see little gas:
+  // what is left there is the linear weighting between columns. The upper
+  // ones feel the wave's pressure at the ground, rho0 U N h_m = 55 Pa, a few
+  // times over.
+  CHECK(worst_deep < 40.0);
+  CHECK(worst < 300.0);
+}
 } // TEST_SUITE

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "revsph/cells.hpp"
+#include "revsph/conveyor.hpp"
 #include "revsph/energy_watch.hpp"
 #include "revsph/engine.hpp"
 #include "revsph/failure.hpp"
@@ -125,6 +126,7 @@ private:
   // h(x) (m); conveyed at U along the terrain once the flow has started.
   std::vector<double> conveyed_x_, conveyed_depth_;
   std::vector<bool> conveyed_;
+  WallConveyor conveyor_; // their t = 0 mass and K by place (conveyor.hpp)
   bool walls_moving_ = false;
   double flow_velocity_ = 0.0; // U, m/s
   std::array<Number, Dim> wall_inner_lower_{}; // state units: centres of the innermost wall layers
@@ -321,6 +323,15 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
     }
     particles_.constant.assign(std::move(constant));
   }
+  if (scene.terrain.enabled) {
+    std::vector<WallConveyor::Site> sites;
+    for (std::size_t slot = 0; slot < count; ++slot) {
+      const std::size_t id = particles_.id[slot];
+      if (particles_.kind[slot] != Kind::wall || !conveyed_[id]) continue;
+      sites.push_back({id, conveyed_x_[id], conveyed_depth_[id], particles_.mass[slot], particles_.constant[slot]});
+    }
+    conveyor_ = WallConveyor(sites, count, scene.spacing, scene.size[0]);
+  }
   if (scene.density_method == DensityMethod::continuity) {
     // From here on the summation density at t = 0 is the state's start value.
     continuity_ = true;
@@ -364,7 +375,9 @@ void Simulation<Dim, Number>::start_flow() {
   walls_moving_ = scene_.terrain.enabled;
   std::ostringstream text;
   text << "flow: U = " << flow_velocity_ << " m/s along x from t = 0 (impulsive)"
-       << (walls_moving_ ? "; wall particles under the terrain conveyed with it" : "");
+       << (walls_moving_ ? "; wall particles under the terrain conveyed with it, each with the mass and K the wall had at "
+                           "its present place at t = 0"
+                         : "");
   info_.terms.push_back(text.str());
 }
 
@@ -387,6 +400,10 @@ void Simulation<Dim, Number>::place_conveyed_walls(long long signed_step) {
     if (qx >= geometry_.extent[0]) qx -= geometry_.extent[0];
     particles_.position[0][a] = qx;
     particles_.position[Dim - 1][a] = qz;
+    if (conveyor_.empty()) continue;
+    const auto values = conveyor_.at(id, shift);
+    if (!particles_.mass.uniform()) particles_.mass.values[a] = values.mass;
+    if (!particles_.constant.uniform()) particles_.constant.values[a] = values.constant;
   }
 }
 

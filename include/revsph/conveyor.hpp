@@ -1,0 +1,88 @@
+// The calibration of the wall layers under terrain, for walls conveyed with
+// the flow. At t = 0 every wall particle under the ground has the mass and
+// entropy constant K that fit where it stands (rho(z) of its elevated
+// height, K for the background pressure at its own SPH density). Conveyed
+// along h(x), a particle from flat ground carried over a 100 m ridge kept
+// its flat-ground values: its pressure stood B(z) h/H (up to 17 Pa per metre
+// of lift) off the background, so the ground pushed over the ridge and
+// pulled behind it, and the gas over the walls that had stood on the ridge
+// at t = 0 broke into particle-scale noise (docs/mountain-waves.md).
+// Here a conveyed particle takes, wherever it is, the values the t = 0 wall
+// had at that place: those of the two t = 0 particles of its layer either
+// side of it, linearly weighted. A function of the shift only, so a reversed
+// run retraces it, and at whole-spacing shifts the wall is the t = 0 wall.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <stdexcept>
+#include <vector>
+
+namespace revsph {
+
+class WallConveyor {
+public:
+  // One t = 0 wall particle under the ground: its id, x (m), depth below
+  // h(x) (m), mass and constant.
+  struct Site {
+    std::size_t id;
+    double x, depth, mass, constant;
+  };
+
+  WallConveyor() = default;
+  // `spacing` is the lattice spacing along x and `period` the channel
+  // length (a whole number of spacings); every layer must hold one
+  // particle per column.
+  WallConveyor(const std::vector<Site>& sites, std::size_t id_count, double spacing, double period)
+      : spacing_(spacing), row_of_(id_count, 0), column_of_(id_count, 0) {
+    columns_ = static_cast<std::size_t>(std::llround(period / spacing));
+    std::map<long long, std::size_t> rows; // depth in 1/1000 spacing -> row
+    for (const Site& site : sites) rows.emplace(std::llround(site.depth / spacing * 1000.0), rows.size());
+    mass_.assign(rows.size() * columns_, std::nan(""));
+    constant_.assign(rows.size() * columns_, std::nan(""));
+    for (const Site& site : sites) {
+      const std::size_t row = rows.at(std::llround(site.depth / spacing * 1000.0));
+      const long long column = std::llround(site.x / spacing - 0.5);
+      if (column < 0 || static_cast<std::size_t>(column) >= columns_ || !std::isnan(mass_[row * columns_ + column])) {
+        throw std::logic_error("wall conveyor: the wall under the terrain is not one particle per column and layer");
+      }
+      row_of_[site.id] = static_cast<std::uint32_t>(row);
+      column_of_[site.id] = static_cast<std::uint32_t>(column);
+      mass_[row * columns_ + column] = site.mass;
+      constant_[row * columns_ + column] = site.constant;
+    }
+    for (double m : mass_) {
+      if (std::isnan(m)) throw std::logic_error("wall conveyor: a wall layer under the terrain has a gap");
+    }
+  }
+
+  bool empty() const { return columns_ == 0; }
+
+  // The t = 0 values at the place particle `id` has reached after a shift
+  // of `shift` metres along x (either sign).
+  struct Values {
+    double mass, constant;
+  };
+  Values at(std::size_t id, double shift) const {
+    const double moved = shift / spacing_;
+    const double whole = std::floor(moved);
+    const double fraction = moved - whole;
+    const long long count = static_cast<long long>(columns_);
+    long long column = (static_cast<long long>(column_of_[id]) + static_cast<long long>(whole)) % count;
+    if (column < 0) column += count;
+    const std::size_t here = row_of_[id] * columns_ + static_cast<std::size_t>(column);
+    const std::size_t next = row_of_[id] * columns_ + static_cast<std::size_t>((column + 1) % count);
+    return {(1.0 - fraction) * mass_[here] + fraction * mass_[next],
+            (1.0 - fraction) * constant_[here] + fraction * constant_[next]};
+  }
+
+private:
+  double spacing_ = 0;
+  std::size_t columns_ = 0;
+  std::vector<std::uint32_t> row_of_, column_of_; // by id
+  std::vector<double> mass_, constant_;           // row x column, t = 0 values
+};
+
+} // namespace revsph
