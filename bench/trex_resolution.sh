@@ -31,7 +31,7 @@ PY
 metrics=$($python tools/mountain_waves.py $last_hour --spacing "$spacing" --json \
   --profile-csv "bench/results/trex_profile_dr$spacing.csv" --plot "docs/figures/trex_w_dr$spacing.png")
 out=bench/results/trex_resolution.csv
-[ -f "$out" ] || echo "spacing_m,particles,dt_s,steps,wall_s,particle_steps_per_s,max_speed_run_m_per_s,M_over_ML_min,M_over_ML_max,M_over_ML_mean,w_correlation,w_rms_error,w_peak_ratio" > "$out"
+[ -f "$out" ] || echo "spacing_m,particles,dt_s,steps,wall_s,particle_steps_per_s,max_speed_run_m_per_s,M_over_ML_min,M_over_ML_max,M_over_ML_mean,w_correlation,w_rms_error,w_peak_ratio,sponge_rate_per_s" > "$out"
 $python - "$summary" "$metrics" "$spacing" $last_hour >> "$out" <<'PY'
 import h5py, json, sys
 sys.path.insert(0, "tools")

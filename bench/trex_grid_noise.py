@@ -1,0 +1,90 @@
+#!/usr/bin/python3
+"""Particle-scale noise of w over a T-REX run (issue 4): for every n-th
+snapshot of a run folder, the rms of w_a minus the mean w of its
+neighbours within 1.5 dr (what a smooth wave field does not have), over the
+gas 1-19 km up, for the whole channel and away from the ridge (more than 80 km
+from the crest, where linear theory's w stays below 0.02 m/s), in m/s; beside it the plain rms w of the same particles.
+
+    /usr/bin/python3 bench/trex_grid_noise.py RUN_DIR [RUN_DIR ...] [--every 2]
+        [--plot PNG --at HOURS]
+
+With --plot, w over the channel at the snapshot nearest HOURS, one panel
+per run folder, on one colour scale (+-0.05 m/s).
+"""
+import argparse
+import glob
+import os
+import sys
+
+import h5py
+import numpy as np
+from scipy.spatial import cKDTree
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools"))
+from mountain_waves import read_snapshot, wrap  # noqa: E402
+from snapshot_scene import scene_of  # noqa: E402
+
+
+def grid_noise(x, w, spacing, period):
+    """w minus its neighbours' mean within 1.5 dr, periodic in x."""
+    tree = cKDTree(np.column_stack([x[:, 0] % period, x[:, 1]]), boxsize=[period, 1e12])
+    pairs = tree.query_pairs(1.5 * spacing, output_type="ndarray")
+    total, count = np.zeros(len(w)), np.zeros(len(w))
+    for a, b in (pairs.T, pairs.T[::-1]):
+        np.add.at(total, a, w[b])
+        np.add.at(count, a, 1.0)
+    return w - total / np.maximum(count, 1.0)
+
+
+def snapshots(run):
+    paths = sorted(glob.glob(os.path.join(run, "*_0*.h5")))
+    with h5py.File(paths[0], "r") as f:
+        scene = scene_of(f)
+    return paths, scene["particles"]["spacing"], scene["domain"]["size"][0], scene["terrain"]["crest"]
+
+
+def plot(runs, hours, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(len(runs), 1, figsize=(12, 2.8 * len(runs)), squeeze=False)
+    for axis, run in zip(axes[:, 0], runs):
+        paths, _, period, crest = snapshots(run)
+        times = [float(h5py.File(p, "r").attrs["time"]) for p in paths]
+        x, v, _, time = read_snapshot(paths[int(np.argmin(np.abs(np.array(times) - 3600.0 * hours)))])
+        shown = axis.scatter(wrap(x[:, 0] - crest, period) / 1000.0, x[:, 1] / 1000.0, c=v[:, 1], s=0.6,
+                             cmap="RdBu_r", vmin=-0.05, vmax=0.05)
+        axis.set_title(f"{os.path.basename(os.path.normpath(run))}: w at {time / 3600:.2f} h")
+        axis.set_xlim(-period / 2000.0, period / 2000.0)
+        axis.set_ylabel("z (km)")
+    axes[-1, 0].set_xlabel("x - crest (km)")
+    fig.colorbar(shown, ax=axes[:, 0].tolist(), label="w (m/s)")
+    fig.savefig(path, dpi=90)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("runs", nargs="+")
+    p.add_argument("--every", type=int, default=2)
+    p.add_argument("--plot")
+    p.add_argument("--at", type=float, default=8.0)
+    args = p.parse_args()
+    if args.plot:
+        plot(args.runs, args.at, args.plot)
+        return
+    for run in args.runs:
+        paths, spacing, period, crest = snapshots(run)
+        print(f"# {run}")
+        print("t_h,noise_all,noise_far,rms_w_all,rms_w_far (m/s)")
+        for path in paths[::args.every]:
+            x, v, _, time = read_snapshot(path)
+            noise = grid_noise(x, v[:, 1], spacing, period)
+            height = (x[:, 1] > 1000.0) & (x[:, 1] < 19000.0)
+            far = height & (np.abs(wrap(x[:, 0] - crest, period)) > 80000.0)
+            rms = lambda a, m: float(np.sqrt(np.mean(a[m] ** 2)))
+            print(f"{time / 3600:.2f},{rms(noise, height):.4f},{rms(noise, far):.4f},{rms(v[:, 1], height):.4f},"
+                  f"{rms(v[:, 1], far):.4f}")
+
+
+if __name__ == "__main__":
+    main()
