@@ -8,6 +8,12 @@ from the crest, where linear theory's w stays below 0.02 m/s), in m/s; beside it
     /usr/bin/python3 bench/trex_grid_noise.py RUN_DIR [RUN_DIR ...] [--every 2]
         [--plot PNG --at HOURS]
 
+With --disorder, the lattice's disorder instead: the rms over gas
+particles of S_a - median(S), S_a = sum_b (m_b/rho_b) W(r_ab) (the SPH
+sum of 1, walls included; about 1.6e-7 on the relaxed lattice), in the lee
+aloft (20-150 km behind the crest, 10-19 km up), upstream aloft (150-60 km
+before it, same heights) and in the lee low down (3-8 km, above the walls' reach).
+
 With --plot, w over the channel at the snapshot nearest HOURS, one panel
 per run folder, on one colour scale (+-0.05 m/s).
 """
@@ -34,6 +40,37 @@ def grid_noise(x, w, spacing, period):
         np.add.at(total, a, w[b])
         np.add.at(count, a, 1.0)
     return w - total / np.maximum(count, 1.0)
+
+
+def shepard_sum(path, support, period):
+    """S_a = sum_b V_b W(r_ab) with Wendland C2 (2D) of support R, all particles."""
+    with h5py.File(path, "r") as f:
+        x, rho, kind = f["fields/x"][:, :2], f["fields/rho"][:], f["fields/kind"][:]
+        mass, time = f["particles/mass"][:], float(f.attrs["time"])
+    volume, norm = mass / rho, 7.0 / (np.pi * support * support)
+    shifted = np.column_stack([x[:, 0] % period, x[:, 1] - x[:, 1].min()])
+    pairs = cKDTree(shifted, boxsize=[period, 1e12]).query_pairs(support, output_type="ndarray")
+    d = shifted[pairs[:, 0]] - shifted[pairs[:, 1]]
+    d[:, 0] = wrap(d[:, 0], period)
+    q = np.linalg.norm(d, axis=1) / support
+    w = norm * (1.0 - q) ** 4 * (1.0 + 4.0 * q)
+    total = volume * norm
+    np.add.at(total, pairs[:, 0], volume[pairs[:, 1]] * w)
+    np.add.at(total, pairs[:, 1], volume[pairs[:, 0]] * w)
+    return x, total, kind == 0, time
+
+
+def disorder(paths, support, period, crest):
+    print("t_h,disorder_lee_aloft,disorder_upstream_aloft,disorder_lee_low")
+    for path in paths:
+        x, total, gas, time = shepard_sum(path, support, period)
+        dx, z = wrap(x[:, 0] - crest, period), x[:, 1]
+        boxes = [(20e3, 150e3, 10e3, 19e3), (-150e3, -60e3, 10e3, 19e3), (20e3, 150e3, 3e3, 8e3)]
+        values = []
+        for left, right, low, high in boxes:
+            inside = gas & (dx > left) & (dx < right) & (z > low) & (z < high)
+            values.append(float(np.sqrt(np.mean((total[inside] - np.median(total[inside])) ** 2))))
+        print(f"{time / 3600:.2f}," + ",".join(f"{v:.3g}" for v in values))
 
 
 def snapshots(run):
@@ -68,6 +105,7 @@ def main():
     p.add_argument("--every", type=int, default=2)
     p.add_argument("--plot")
     p.add_argument("--at", type=float, default=8.0)
+    p.add_argument("--disorder", action="store_true")
     args = p.parse_args()
     if args.plot:
         plot(args.runs, args.at, args.plot)
@@ -75,6 +113,11 @@ def main():
     for run in args.runs:
         paths, spacing, period, crest = snapshots(run)
         print(f"# {run}")
+        if args.disorder:
+            with h5py.File(paths[0], "r") as f:
+                scene = scene_of(f)
+            disorder(paths[::args.every], scene["kernel"]["support"] * spacing, period, crest)
+            continue
         print("t_h,noise_all,noise_far,rms_w_all,rms_w_far (m/s)")
         for path in paths[::args.every]:
             x, v, _, time = read_snapshot(path)
