@@ -66,6 +66,13 @@ TEST_CASE("a conveyed wall particle takes the t = 0 values of the place it has r
   CHECK(conveyor.at(7, -1.0).mass == 4.0);         // backward, wrapped
   CHECK(conveyor.at(2, 0.25).mass == doctest::Approx(0.75 * 12.0 + 0.25 * 13.0));
   CHECK(conveyor.at(2, 2.5).constant == doctest::Approx(0.5 * 113.0 + 0.5 * 110.0)); // between the last and first column
+  // A channel that is not a whole number of spacings: the setup's columns
+  // are 4.2/4 = 1.05 m apart, and so are the conveyor's.
+  std::vector<WallConveyor::Site> stretched = sites;
+  for (auto& site : stretched) site.x *= 1.05;
+  const WallConveyor wider(stretched, 8, 1.0, 4.2);
+  CHECK(wider.at(7, 2.1).mass == doctest::Approx(3.0));
+  CHECK(wider.at(7, 1.575).mass == doctest::Approx(2.5));
   sites.pop_back();
   CHECK_THROWS_AS(WallConveyor(sites, 8, 1.0, 4.0), std::logic_error); // a gap in a layer
 }

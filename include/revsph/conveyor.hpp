@@ -13,6 +13,7 @@
 // run retraces it, and at whole-spacing shifts the wall is the t = 0 wall.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -32,19 +33,20 @@ public:
   };
 
   WallConveyor() = default;
-  // `spacing` is the lattice spacing along x and `period` the channel
-  // length (a whole number of spacings); every layer must hold one
-  // particle per column.
+  // `spacing` is the scene's spacing and `period` the channel length; the
+  // columns are those of the setup, period/n apart with n = round(period /
+  // spacing). Every layer must hold one particle per column.
   WallConveyor(const std::vector<Site>& sites, std::size_t id_count, double spacing, double period)
-      : spacing_(spacing), row_of_(id_count, 0), column_of_(id_count, 0) {
-    columns_ = static_cast<std::size_t>(std::llround(period / spacing));
+      : row_of_(id_count, 0), column_of_(id_count, 0) {
+    columns_ = static_cast<std::size_t>(std::max(1LL, std::llround(period / spacing)));
+    spacing_ = period / static_cast<double>(columns_);
     std::map<long long, std::size_t> rows; // depth in 1/1000 spacing -> row
     for (const Site& site : sites) rows.emplace(std::llround(site.depth / spacing * 1000.0), rows.size());
     mass_.assign(rows.size() * columns_, std::nan(""));
     constant_.assign(rows.size() * columns_, std::nan(""));
     for (const Site& site : sites) {
       const std::size_t row = rows.at(std::llround(site.depth / spacing * 1000.0));
-      const long long column = std::llround(site.x / spacing - 0.5);
+      const long long column = std::llround(site.x / spacing_ - 0.5);
       if (column < 0 || static_cast<std::size_t>(column) >= columns_ || !std::isnan(mass_[row * columns_ + column])) {
         throw std::logic_error("wall conveyor: the wall under the terrain is not one particle per column and layer");
       }
