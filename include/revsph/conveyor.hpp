@@ -60,7 +60,7 @@ public:
     }
   }
 
-  bool empty() const { return columns_ == 0; }
+  bool empty() const { return mass_.empty(); }
 
   // The t = 0 values at the place particle `id` has reached after a shift
   // of `shift` metres along x (either sign).
