@@ -109,7 +109,8 @@ TEST_CASE("conveyed over the ridge, the ground's wall keeps the rest pressure of
     if (!ground_wall(later, i)) continue;
     const double place = later.x[0][i] / spacing - 0.5;
     const double whole = std::floor(place);
-    const std::size_t here = static_cast<std::size_t>((static_cast<long long>(whole) + 60) % 60);
+    const auto wrapped = (static_cast<long long>(whole) + static_cast<long long>(columns)) % static_cast<long long>(columns);
+    const std::size_t here = static_cast<std::size_t>(wrapped);
     const auto& row = rest.at(layer(later, i));
     const double expected = (1.0 - (place - whole)) * row[here] + (place - whole) * row[(here + 1) % columns];
     worst = std::max(worst, std::abs(later.pressure[i] - expected));

@@ -62,23 +62,34 @@ public:
 
   bool empty() const { return mass_.empty(); }
 
-  // The t = 0 values at the place particle `id` has reached after a shift
-  // of `shift` metres along x (either sign).
+  // A shift of `shift` metres along x (either sign) in whole columns and
+  // the fraction of one beyond: the same for every particle, so a caller
+  // placing the whole wall computes it once.
+  struct Shift {
+    long long columns;
+    double fraction;
+  };
+  Shift shift_of(double shift) const {
+    const double moved = shift / spacing_;
+    const double whole = std::floor(moved);
+    const long long count = static_cast<long long>(columns_);
+    long long columns = static_cast<long long>(whole) % count;
+    if (columns < 0) columns += count;
+    return {columns, moved - whole};
+  }
+
+  // The t = 0 values at the place particle `id` has reached after `shift`.
   struct Values {
     double mass, constant;
   };
-  Values at(std::size_t id, double shift) const {
-    const double moved = shift / spacing_;
-    const double whole = std::floor(moved);
-    const double fraction = moved - whole;
-    const long long count = static_cast<long long>(columns_);
-    long long column = (static_cast<long long>(column_of_[id]) + static_cast<long long>(whole)) % count;
-    if (column < 0) column += count;
-    const std::size_t here = row_of_[id] * columns_ + static_cast<std::size_t>(column);
-    const std::size_t next = row_of_[id] * columns_ + static_cast<std::size_t>((column + 1) % count);
-    return {(1.0 - fraction) * mass_[here] + fraction * mass_[next],
-            (1.0 - fraction) * constant_[here] + fraction * constant_[next]};
+  Values at(std::size_t id, const Shift& shift) const {
+    const std::size_t column = (column_of_[id] + static_cast<std::size_t>(shift.columns)) % columns_;
+    const std::size_t here = row_of_[id] * columns_ + column;
+    const std::size_t next = row_of_[id] * columns_ + (column + 1) % columns_;
+    const double f = shift.fraction;
+    return {(1.0 - f) * mass_[here] + f * mass_[next], (1.0 - f) * constant_[here] + f * constant_[next]};
   }
+  Values at(std::size_t id, double shift) const { return at(id, shift_of(shift)); }
 
 private:
   double spacing_ = 0;

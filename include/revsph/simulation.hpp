@@ -387,6 +387,7 @@ void Simulation<Dim, Number>::place_conveyed_walls(long long signed_step) {
   const double shift = flow_velocity_ * static_cast<double>(signed_step) * dt_;
   const double period = scene_.size[0];
   const std::size_t count = particles_.size();
+  const auto calibration_shift = conveyor_.empty() ? WallConveyor::Shift{} : conveyor_.shift_of(shift);
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < count; ++a) {
     const auto id = static_cast<std::size_t>(particles_.id[a]);
@@ -401,7 +402,7 @@ void Simulation<Dim, Number>::place_conveyed_walls(long long signed_step) {
     particles_.position[0][a] = qx;
     particles_.position[Dim - 1][a] = qz;
     if (conveyor_.empty()) continue;
-    const auto values = conveyor_.at(id, shift);
+    const auto values = conveyor_.at(id, calibration_shift);
     if (!particles_.mass.uniform()) particles_.mass.values[a] = values.mass;
     if (!particles_.constant.uniform()) particles_.constant.values[a] = values.constant;
   }
