@@ -27,9 +27,11 @@ import math
 g,R,cp,T,D=9.81,287.05,1004.675,250.0,26000.0
 N=g/math.sqrt(cp*T); H=R*T/g; k=2*math.pi/$wavelength; m=$mode*math.pi/D
 print(2*math.pi/(N*k/math.sqrt(k*k+m*m+1/(4*H*H))))")
-  steps=$($python -c "print(min(22800, int(3*$period/0.630982)+1))")
+  # Simulated time, not a step count, so a scene with another dt (a wider
+  # kernel support) covers the same periods.
+  until=$($python -c "print(min(14400.0, 3*$period))")
   dir="$work/mode_${wavelength}_${mode}"
-  summary=$(${REVSPH:-build/revsph} run cases/gravity_wave_modes.toml --json --threads "${THREADS:-2}" --steps "$steps" \
+  summary=$(${REVSPH:-build/revsph} run cases/gravity_wave_modes.toml --json --threads "${THREADS:-2}" --until "$until" \
     --set "domain.size=[$wavelength.0, 26000.0]" --set "wave_mode.horizontal_wavelength=$wavelength.0" \
     --set "wave_mode.vertical_mode=$mode" --set "output.directory=\"$dir\"" --set "output.every_time=1e9" \
     ${extra[@]+"${extra[@]}"} 2>/dev/null | tail -1)

@@ -126,6 +126,14 @@ TEST_CASE("a sound wave needs a periodic first axis, named at its line") {
   CHECK(error_of(replace(good, "size = [1.0, 1.0]", "size = [1.0, 1.0]\nperiodic = [true, false]") + wave) == "");
 }
 
+TEST_CASE("wall layers too few for the kernel support are refused") {
+  const std::string walled = replace(good, "size = [1.0, 1.0]", "size = [1.0, 1.0]\nwall_layers = 3");
+  CHECK(error_of(walled + "[kernel]\nsupport = 4.0\n") == "");
+  const std::string message = error_of(walled + "[kernel]\nsupport = 4.5\n");
+  check_one_line(message);
+  CHECK(message == "scene.toml:8: domain.wall_layers: must be at least 4 for a kernel support of 4.5 spacings (got 3)");
+}
+
 TEST_CASE("--set overrides any value and is validated like the file") {
   Scene scene = parse_scene_text(good, "scene.toml", {"particles.spacing=0.025", "lattice.width=int128", "time.steps=7"});
   CHECK(scene.spacing == 0.025);
