@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # The atmosphere scenes end to end (issue 4), short versions:
 #  - atmosphere_rest holds its rest state: 1 h of free run below 1e-5 m/s
-#    (measured 1.3e-6 over 4 h; the acceptance figure is 1e-4 over 4 h);
+#    (measured 1.55e-6 over 4 h; the acceptance figure is 1e-4 over 4 h);
 #  - gravity_wave_modes: the default mode (20 km, n = 3) oscillates within
-#    2% of the isothermal compressible dispersion relation (measured 0.24%);
+#    2% of the isothermal compressible dispersion relation (measured 0.007%
+#    over 25 min at support 5 dr);
 #  - flow over conveyed terrain walls without the sponge is bit-reversible.
 set -eu
 revsph=$1
@@ -14,12 +15,12 @@ json_field() { $python -c "import json,sys; print(json.loads(sys.stdin.read().st
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-rest=$("$revsph" run "$cases/atmosphere_rest.toml" --steps 5700 --threads 1 --json --no-output 2>/dev/null)
+rest=$("$revsph" run "$cases/atmosphere_rest.toml" --until 3600 --threads 1 --json --no-output 2>/dev/null)
 speed=$(echo "$rest" | json_field max_speed_run)
 echo "atmosphere_rest, 1 h: max_speed_run $speed m/s"
 $python -c "import sys; sys.exit(0 if float('$speed') < 1e-5 else 1)"
 
-"$revsph" run "$cases/gravity_wave_modes.toml" --steps 2400 --threads 1 --json \
+"$revsph" run "$cases/gravity_wave_modes.toml" --until 1500 --threads 1 --json \
   --set "output.directory=\"$work/modes\"" --set output.every_time=1e9 >/dev/null 2>&1
 row=$($python "$tools/wave_frequency.py" "$work/modes/gravity_wave_modes_timeseries.csv" --wavelength 20000 --mode 3)
 error=$(echo "$row" | cut -d, -f10)
