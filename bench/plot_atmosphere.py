@@ -35,7 +35,7 @@ def rest_speed():
     t = np.array([float(r["time_s"]) for r in data]) / 3600.0
     v = np.array([float(r["max_speed_m_per_s"]) for r in data])
     fig, ax = plt.subplots(figsize=(7, 3.6))
-    ax.semilogy(t, v, "k-", lw=1, label="max |v| of the gas (revsph, dr = 500 m, beta = 1)")
+    ax.semilogy(t, v, "k-", lw=1, label="max |v| of the gas (revsph, dr = 500 m, support 5 dr, beta = 1)")
     ax.axhline(1e-4, color="r", lw=1, ls="--", label="acceptance: 1e-4 m/s")
     ax.set_xlabel("simulated time (h)")
     ax.set_ylabel("max |v - U| (m/s)")
@@ -45,6 +45,10 @@ def rest_speed():
     fig.savefig(os.path.join(figures, "atmosphere_rest_speed.png"), dpi=110, bbox_inches="tight")
 
 
+# Readable names of the bench/gravity_wave_modes.sh tags.
+labels = {"wellbalanced1": "support 4 dr", "support5": "support 5 dr (the scene's)"}
+
+
 def dispersion():
     paths = sorted(glob.glob(os.path.join(results, "gravity_wave_modes_*.csv")))
     if not paths:
@@ -52,7 +56,7 @@ def dispersion():
     fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4))
     for path, marker in zip(paths, "os^vD"):
         data = rows(path)
-        tag = data[0]["tag"]
+        tag = labels.get(data[0]["tag"], data[0]["tag"])
         ratio = np.array([float(r["k_over_m"]) for r in data])
         measured = np.array([float(r["omega_measured"]) for r in data])
         theory = np.array([float(r["omega_anelastic"]) for r in data])
