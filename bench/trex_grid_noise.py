@@ -29,6 +29,7 @@ from scipy.spatial import cKDTree
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools"))
 from mountain_waves import read_snapshot, wrap  # noqa: E402
 from snapshot_scene import scene_of  # noqa: E402
+from sph_dispersion import kernel  # noqa: E402
 
 
 def grid_noise(x, w, spacing, period):
@@ -42,28 +43,28 @@ def grid_noise(x, w, spacing, period):
     return w - total / np.maximum(count, 1.0)
 
 
-def shepard_sum(path, support, period):
-    """S_a = sum_b V_b W(r_ab) with Wendland C2 (2D) of support R, all particles."""
+def shepard_sum(path, kernel_type, support, period):
+    """S_a = sum_b V_b W(r_ab) with the scene's kernel (2D) of support R, all particles."""
+    value, _ = kernel(kernel_type, support)
     with h5py.File(path, "r") as f:
         x, rho, kind = f["fields/x"][:, :2], f["fields/rho"][:], f["fields/kind"][:]
         mass, time = f["particles/mass"][:], float(f.attrs["time"])
-    volume, norm = mass / rho, 7.0 / (np.pi * support * support)
+    volume = mass / rho
     shifted = np.column_stack([x[:, 0] % period, x[:, 1] - x[:, 1].min()])
     pairs = cKDTree(shifted, boxsize=[period, 1e12]).query_pairs(support, output_type="ndarray")
     d = shifted[pairs[:, 0]] - shifted[pairs[:, 1]]
     d[:, 0] = wrap(d[:, 0], period)
-    q = np.linalg.norm(d, axis=1) / support
-    w = norm * (1.0 - q) ** 4 * (1.0 + 4.0 * q)
-    total = volume * norm
+    w = value(np.linalg.norm(d, axis=1))
+    total = volume * float(value(np.array(0.0)))
     np.add.at(total, pairs[:, 0], volume[pairs[:, 1]] * w)
     np.add.at(total, pairs[:, 1], volume[pairs[:, 0]] * w)
     return x, total, kind == 0, time
 
 
-def disorder(paths, support, period, crest):
+def disorder(paths, kernel_type, support, period, crest):
     print("t_h,disorder_lee_aloft,disorder_upstream_aloft,disorder_lee_low")
     for path in paths:
-        x, total, gas, time = shepard_sum(path, support, period)
+        x, total, gas, time = shepard_sum(path, kernel_type, support, period)
         dx, z = wrap(x[:, 0] - crest, period), x[:, 1]
         boxes = [(20e3, 150e3, 10e3, 19e3), (-150e3, -60e3, 10e3, 19e3), (20e3, 150e3, 3e3, 8e3)]
         values = []
@@ -116,7 +117,7 @@ def main():
         if args.disorder:
             with h5py.File(paths[0], "r") as f:
                 scene = scene_of(f)
-            disorder(paths[::args.every], scene["kernel"]["support"] * spacing, period, crest)
+            disorder(paths[::args.every], scene["kernel"].get("type", "wendland_c2"), scene["kernel"]["support"] * spacing, period, crest)
             continue
         print("t_h,noise_all,noise_far,rms_w_all,rms_w_far (m/s)")
         for path in paths[::args.every]:

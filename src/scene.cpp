@@ -429,13 +429,11 @@ Scene read_scene(const toml::table& document, const std::string& source) {
   // A particle half a spacing inside a wall sees layers out to support - 1
   // spacings; fewer layers truncate its kernel and its density sum.
   const int layers_needed = static_cast<int>(std::ceil(scene.support_factor - 1e-9)) - 1;
-  for (int axis = 0; axis < dim; ++axis) {
-    if (!scene.periodic[axis] && scene.wall_layers > 0 && scene.wall_layers < layers_needed) {
-      std::ostringstream text;
-      text << "must be at least " << layers_needed << " for a kernel support of " << scene.support_factor
-           << " spacings (got " << scene.wall_layers << ")";
-      domain.fail("wall_layers", text.str());
-    }
+  if (scene.has_walls() && scene.wall_layers < layers_needed) {
+    std::ostringstream text;
+    text << "must be at least " << layers_needed << " for a kernel support of " << scene.support_factor
+         << " spacings (got " << scene.wall_layers << ")";
+    domain.fail("wall_layers", text.str());
   }
   for (int axis = 0; axis < dim; ++axis) {
     if (scene.periodic[axis] && scene.size[axis] < 3.0 * scene.support_radius()) {
