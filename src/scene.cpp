@@ -312,6 +312,11 @@ Scene read_scene(const toml::table& document, const std::string& source) {
   if (scene.relaxation_steps < 0) initial.fail("relaxation_steps", "must not be negative");
   scene.relaxation_damping = initial.number("relaxation_damping", 0.0);
   if (scene.relaxation_damping < 0 || scene.relaxation_damping >= 1) initial.fail("relaxation_damping", "must be in [0, 1)");
+  scene.density_matching_sweeps = initial.integer("density_matching_sweeps", 0);
+  if (scene.density_matching_sweeps < 0) initial.fail("density_matching_sweeps", "must not be negative");
+  if (scene.density_matching_sweeps > 0 && !scene.isothermal_atmosphere) {
+    initial.fail("density_matching_sweeps", "needs initial.stratification = \"isothermal\" (the profile it matches)");
+  }
   long long seed = initial.integer("seed", 1);
   if (seed < 0) initial.fail("seed", "must not be negative");
   scene.seed = static_cast<unsigned long long>(seed);

@@ -47,6 +47,45 @@ TEST_CASE("the atmosphere's free run is bit-reversible") {
   CHECK(roundtrip(*engine, 300).exact);
 }
 
+TEST_CASE("over the ridge, density matching puts the start in the discrete equilibrium") {
+  // At rest over the T-REX ridge on a 60 km channel at dr = 1 km, no
+  // relaxation. The kernel averages the convex exp(-z/H) profile, so the
+  // lattice's SPH density stands above rho(z) everywhere (1.7% here, 0.45%
+  // at the scene's 500 m): the lift beta B/(H rho) falls short of g and the
+  // gas starts to move. With the gas masses matched each particle's density
+  // is rho(z) and its pressure the background.
+  const auto start_of = [](long long sweeps) {
+    // trex_reversible: the ridge without the sponge, so a roundtrip is exact.
+    return make_engine(case_scene("trex_reversible", {"domain.size=[60000.0,26000.0]", "terrain.crest=30000.0",
+                                                      "particles.spacing=1000.0", "initial.relaxation_steps=0",
+                                                      "flow.velocity=0.0",
+                                                      "initial.density_matching_sweeps=" + std::to_string(sweeps)}));
+  };
+  const auto density_error = [](const StateRecord& state) {
+    double worst = 0;
+    for (std::size_t i = 0; i < state.size(); ++i) {
+      if (state.kind[i] != 0) continue;
+      worst = std::max(worst, std::fabs(state.density[i] / (1.393 * std::exp(-state.x[1][i] * 9.81 / (287.05 * 250.0))) - 1.0));
+    }
+    return worst;
+  };
+  auto plain = start_of(0);
+  auto matched = start_of(1000);
+  const double plain_error = density_error(plain->export_state());
+  const double matched_error = density_error(matched->export_state());
+  CHECK(matched->info().setup_steps.size() == 1);
+  plain->advance(100);
+  matched->advance(100);
+  MESSAGE("max |rho/rho(z) - 1|: ", plain_error, " plain, ", matched_error, " matched; max speed after 100 steps: ",
+          plain->max_speed(), " m/s plain, ", matched->max_speed(), " m/s matched");
+  CHECK(plain_error > 1e-3);
+  CHECK(matched_error < 1e-6);
+  // 100 free steps (79 s at dt 0.79 s): the residual imbalance g x error
+  // accelerates the gas; matched, what is left is the lattice's rounding.
+  CHECK(matched->max_speed() < 1e-3 * plain->max_speed());
+  CHECK(roundtrip(*matched, 100).exact);
+}
+
 TEST_CASE("a conveyed wall particle takes the t = 0 values of the place it has reached") {
   // Two layers of four columns, spacing 1 m, a 4 m channel; ids out of order.
   std::vector<WallConveyor::Site> sites;

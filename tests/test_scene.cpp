@@ -126,6 +126,12 @@ TEST_CASE("a sound wave needs a periodic first axis, named at its line") {
   CHECK(error_of(replace(good, "size = [1.0, 1.0]", "size = [1.0, 1.0]\nperiodic = [true, false]") + wave) == "");
 }
 
+TEST_CASE("density matching needs the atmosphere it matches") {
+  const std::string message = error_of(good + "[initial]\ndensity_matching_sweeps = 10\n");
+  check_one_line(message);
+  CHECK(message == "scene.toml:23: initial.density_matching_sweeps: needs initial.stratification = \"isothermal\" (the profile it matches)");
+}
+
 TEST_CASE("wall layers too few for the kernel support are refused") {
   const std::string walled = replace(good, "size = [1.0, 1.0]", "size = [1.0, 1.0]\nwall_layers = 3");
   CHECK(error_of(walled + "[kernel]\nsupport = 4.0\n") == "");

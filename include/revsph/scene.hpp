@@ -106,6 +106,10 @@ struct Scene {
   // equilibrium of the actual SPH forces (setup only; irreversible).
   long long relaxation_steps = 0;
   double relaxation_damping = 0.0;   // fraction of every momentum removed per relaxation step
+  // Sweeps that scale the gas masses until each particle's own SPH density
+  // is rho(z) of the profile, before the relaxation (setup only): over
+  // terrain the sheared columns' sums differ from the flat lattice's.
+  long long density_matching_sweeps = 0;
   unsigned long long seed = 1;
 
   // [wave_mode]: one internal-wave mode added to the velocities after

@@ -160,6 +160,7 @@ private:
   EnergyWatch energy_watch_;
   double energy_floor_ = 0; // J, smallest scale the energy change is measured against
   void relax(long long steps, double damping);
+  void match_profile_density(long long sweeps);
   void excite_wave_mode();
   void start_flow();
   void place_conveyed_walls(long long signed_step);
@@ -298,6 +299,7 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
   // walls included (the reference-density fix of Kincl & Pavelka 2023).
   sort_by_cell();
   compute_density();
+  if (scene.density_matching_sweeps > 0) match_profile_density(scene.density_matching_sweeps);
   const bool per_particle_constant = eos_.type == EosType::liquid || (eos_.type == EosType::ideal_gas && !entropy_by_id.empty());
   if (eos_.type == EosType::ideal_gas && !per_particle_constant) {
     particles_.constant.assign_uniform(scene.pressure / math::power(scene.density, eos_.gamma));
@@ -463,6 +465,37 @@ double Simulation<Dim, Number>::wave_mode_amplitude() const {
     norm += particles_.mass[a] * phi * phi;
   }
   return norm > 0 ? projection / norm : 0.0;
+}
+
+template <int Dim, class Number>
+void Simulation<Dim, Number>::match_profile_density(long long sweeps) {
+  // With rho_a = rho(z_a) and K_a from the profile, P_a is the background
+  // B(z_a): the well-balanced pair force is zero and the lift beta B/(H rho)
+  // equals g, so the start is in the discrete equilibrium without any
+  // relaxation. Each sweep divides a gas mass by its density error (a
+  // Richardson step for rho = W m); the walls keep theirs.
+  const std::size_t count = particles_.size();
+  std::vector<double> mass(count);
+  for (std::size_t a = 0; a < count; ++a) mass[a] = particles_.mass[a];
+  double first = 0, last = 0;
+  for (long long sweep = 0;; ++sweep) {
+    double worst = 0;
+    for (std::size_t a = 0; a < count; ++a) {
+      if (particles_.kind[a] != Kind::fluid) continue;
+      const double rho = static_cast<double>(density_count_[a]) * density_quantum_;
+      const double ratio = rho / scene_.atmosphere_density(real_coordinate(a, Dim - 1));
+      worst = std::max(worst, std::fabs(ratio - 1.0));
+      mass[a] /= ratio;
+    }
+    if (sweep == 0) first = worst;
+    last = worst;
+    if (sweep == sweeps) break;
+    particles_.mass.assign(mass);
+    compute_density();
+  }
+  std::ostringstream text;
+  text << "density matching: " << sweeps << " sweeps of the gas masses, max |rho/rho(z) - 1| from " << first << " to " << last;
+  info_.setup_steps.push_back(text.str());
 }
 
 template <int Dim, class Number>
