@@ -71,15 +71,28 @@ TEST_CASE("over the ridge, density matching puts the start in the discrete equil
   };
   auto plain = start_of(0);
   auto matched = start_of(1000);
-  const double plain_error = density_error(plain->export_state());
-  const double matched_error = density_error(matched->export_state());
+  const StateRecord plain_start = plain->export_state();
+  const StateRecord matched_start = matched->export_state();
+  const double plain_error = density_error(plain_start);
+  const double matched_error = density_error(matched_start);
+  // The correction must stay smooth. With the walls' masses left as they
+  // were, the gas next to them took a row-by-row pattern of +-1% to make up
+  // for them, and on the 100 km proxy the particle-scale noise of w at 4 h
+  // was 8 times that of the unmatched start (docs/atmosphere.md).
+  double low = 2, high = 0;
+  for (std::size_t i = 0; i < matched_start.size(); ++i) {
+    const double ratio = matched_start.mass[i] / plain_start.mass[i];
+    low = std::min(low, ratio);
+    high = std::max(high, ratio);
+  }
   CHECK(matched->info().setup_steps.size() == 1);
   plain->advance(100);
   matched->advance(100);
-  MESSAGE("max |rho/rho(z) - 1|: ", plain_error, " plain, ", matched_error, " matched; max speed after 100 steps: ",
-          plain->max_speed(), " m/s plain, ", matched->max_speed(), " m/s matched");
+  MESSAGE("max |rho/rho(z) - 1|: ", plain_error, " plain, ", matched_error, " matched; matched/plain mass ", low, " to ",
+          high, "; max speed after 100 steps: ", plain->max_speed(), " m/s plain, ", matched->max_speed(), " m/s matched");
   CHECK(plain_error > 1e-3);
   CHECK(matched_error < 1e-6);
+  CHECK(high / low - 1.0 < 2e-3);
   // 100 free steps (79 s at dt 0.79 s): the residual imbalance g x error
   // accelerates the gas; matched, what is left is the lattice's rounding.
   CHECK(matched->max_speed() < 1e-3 * plain->max_speed());

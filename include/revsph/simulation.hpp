@@ -473,19 +473,27 @@ void Simulation<Dim, Number>::match_profile_density(long long sweeps) {
   // B(z_a): the well-balanced pair force is zero and the lift beta B/(H rho)
   // equals g, so the start is in the discrete equilibrium without any
   // relaxation. Each sweep divides a gas mass by its density error (a
-  // Richardson step for rho = W m); the walls keep theirs.
+  // Richardson step for rho = W m) and the walls' by the gas's mean error:
+  // walls left as they were made the gas beside them take a +-1% pattern
+  // row by row, which the waves' shear turned into noise.
   const std::size_t count = particles_.size();
   std::vector<double> mass(count);
   for (std::size_t a = 0; a < count; ++a) mass[a] = particles_.mass[a];
   double first = 0, last = 0;
   for (long long sweep = 0;; ++sweep) {
-    double worst = 0;
+    double worst = 0, sum = 0, gas = 0;
     for (std::size_t a = 0; a < count; ++a) {
       if (particles_.kind[a] != Kind::fluid) continue;
       const double rho = static_cast<double>(density_count_[a]) * density_quantum_;
       const double ratio = rho / scene_.atmosphere_density(real_coordinate(a, Dim - 1));
       worst = std::max(worst, std::fabs(ratio - 1.0));
+      sum += ratio;
+      gas += 1;
       mass[a] /= ratio;
+    }
+    const double mean_ratio = gas > 0 ? sum / gas : 1.0;
+    for (std::size_t a = 0; a < count; ++a) {
+      if (particles_.kind[a] != Kind::fluid) mass[a] /= mean_ratio;
     }
     if (sweep == 0) first = worst;
     last = worst;
@@ -494,7 +502,7 @@ void Simulation<Dim, Number>::match_profile_density(long long sweeps) {
     compute_density();
   }
   std::ostringstream text;
-  text << "density matching: " << sweeps << " sweeps of the gas masses, max |rho/rho(z) - 1| from " << first << " to " << last;
+  text << "density matching: " << sweeps << " sweeps of the masses, max |rho/rho(z) - 1| from " << first << " to " << last;
   info_.setup_steps.push_back(text.str());
 }
 
