@@ -43,7 +43,7 @@ TEST_CASE("the isothermal atmosphere has T0 = 250 K and N = 0.0196 1/s from its 
 TEST_CASE("the atmosphere's free run is bit-reversible") {
   auto engine = make_engine(case_scene("atmosphere_rest", {"initial.relaxation_steps=200", "initial.relaxation_damping=0.02"}));
   CHECK(engine->info().irreversible_terms.empty());
-  CHECK(engine->info().setup_steps.size() == 1);
+  CHECK(engine->info().setup_steps.size() == 2); // density matching, relaxation
   CHECK(roundtrip(*engine, 300).exact);
 }
 
@@ -53,12 +53,15 @@ TEST_CASE("over the ridge, density matching puts the start in the discrete equil
   // lattice's SPH density stands above rho(z) everywhere (1.7% here, 0.45%
   // at the scene's 500 m): the lift beta B/(H rho) falls short of g and the
   // gas starts to move. With the gas masses matched each particle's density
-  // is rho(z) and its pressure the background.
+  // is rho(z) and its pressure the background. At beta = 1 that is the
+  // discrete equilibrium; the scenes' beta = 0.995 leaves 0.5% of B in the
+  // pair force, which the sheared lattice does not balance exactly (that
+  // part is the relaxation's), so beta is pinned to 1 here.
   const auto start_of = [](long long sweeps) {
     // trex_reversible: the ridge without the sponge, so a roundtrip is exact.
     return make_engine(case_scene("trex_reversible", {"domain.size=[60000.0,26000.0]", "terrain.crest=30000.0",
                                                       "particles.spacing=1000.0", "initial.relaxation_steps=0",
-                                                      "flow.velocity=0.0",
+                                                      "flow.velocity=0.0", "material.background_pressure_fraction=1.0",
                                                       "initial.density_matching_sweeps=" + std::to_string(sweeps)}));
   };
   const auto density_error = [](const StateRecord& state) {

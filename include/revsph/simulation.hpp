@@ -470,9 +470,10 @@ double Simulation<Dim, Number>::wave_mode_amplitude() const {
 template <int Dim, class Number>
 void Simulation<Dim, Number>::match_profile_density(long long sweeps) {
   // With rho_a = rho(z_a) and K_a from the profile, P_a is the background
-  // B(z_a): the well-balanced pair force is zero and the lift beta B/(H rho)
-  // equals g, so the start is in the discrete equilibrium without any
-  // relaxation. Each sweep divides a gas mass by its density error (a
+  // B(z_a): the pair force carries (1 - beta) B, worth (1 - beta) g, and
+  // the lift beta B/(H rho) is beta g, so the start is balanced (exactly at
+  // beta = 1; else up to the lattice's zeroth-moment error of (1 - beta) B,
+  // which the relaxation takes). Each sweep divides a gas mass by its density error (a
   // Richardson step for rho = W m) and the walls' by the gas's mean error:
   // walls left as they were made the gas beside them take a +-1% pattern
   // row by row, which the waves' shear turned into noise.
