@@ -96,7 +96,7 @@ TEST_CASE("over the ridge, density matching puts the start in the discrete equil
   CHECK(plain_error > 1e-3);
   CHECK(matched_error < 1e-6);
   CHECK(high / low - 1.0 < 2e-3);
-  // 100 free steps (79 s at dt 0.79 s): the residual imbalance g x error
+  // 100 free steps (158 s at dt 1.58 s): the residual imbalance g x error
   // accelerates the gas; matched, what is left is the lattice's rounding.
   CHECK(matched->max_speed() < 1e-3 * plain->max_speed());
   CHECK(roundtrip(*matched, 100).exact);

@@ -106,9 +106,9 @@ struct Scene {
   // equilibrium of the actual SPH forces (setup only; irreversible).
   long long relaxation_steps = 0;
   double relaxation_damping = 0.0;   // fraction of every momentum removed per relaxation step
-  // Sweeps that scale the gas masses until each particle's own SPH density
-  // is rho(z) of the profile, before the relaxation (setup only): over
-  // terrain the sheared columns' sums differ from the flat lattice's.
+  // Sweeps that scale the masses until each gas particle's own SPH density
+  // is rho(z) of the profile, before the relaxation (setup only): the
+  // kernel's average of the convex exp(-z/H) stands 0.45% above it.
   long long density_matching_sweeps = 0;
   unsigned long long seed = 1;
 

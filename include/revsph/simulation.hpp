@@ -473,10 +473,10 @@ void Simulation<Dim, Number>::match_profile_density(long long sweeps) {
   // B(z_a): the pair force carries (1 - beta) B, worth (1 - beta) g, and
   // the lift beta B/(H rho) is beta g, so the start is balanced (exactly at
   // beta = 1; else up to the lattice's zeroth-moment error of (1 - beta) B,
-  // which the relaxation takes). Each sweep divides a gas mass by its density error (a
-  // Richardson step for rho = W m) and the walls' by the gas's mean error:
-  // walls left as they were made the gas beside them take a +-1% pattern
-  // row by row, which the waves' shear turned into noise.
+  // which the relaxation takes). Each sweep divides a gas mass by its
+  // density error (a Richardson step for rho = W m) and the walls' by the
+  // gas's mean error: walls left as they were made the gas beside them
+  // take a +-1% pattern row by row, which the waves' shear turned into noise.
   const std::size_t count = particles_.size();
   std::vector<double> mass(count);
   for (std::size_t a = 0; a < count; ++a) mass[a] = particles_.mass[a];
