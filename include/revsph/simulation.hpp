@@ -80,6 +80,8 @@ private:
     const bool floored = particles_.kind[a] == Kind::wall && eos_.type == EosType::liquid && pressure < 0;
     return floored ? 0.0 : pressure;
   }
+  // Particle (slot) a's summation density, kg/m^3, from its integer count.
+  double density_of(std::size_t a) const { return static_cast<double>(density_count_[a]) * density_quantum_; }
   // The pressure the pair force uses: minus the well-balancing background.
   double pair_pressure_of(std::size_t a, double rho) const {
     const double pressure = pressure_of(a, rho);
@@ -308,7 +310,7 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
   if (per_particle_constant) {
     std::vector<double> constant(count);
     for (std::size_t slot = 0; slot < count; ++slot) {
-      const double rho = static_cast<double>(density_count_[slot]) * density_quantum_;
+      const double rho = density_of(slot);
       if (eos_.type == EosType::liquid) {
         const double hydrostatic = hydrostatic_by_id.empty() ? 0.0 : hydrostatic_by_id[particles_.id[slot]];
         constant[slot] = rho - hydrostatic / (eos_.sound_speed * eos_.sound_speed);
@@ -485,7 +487,7 @@ void Simulation<Dim, Number>::match_profile_density(long long sweeps) {
     double worst = 0, sum = 0, gas = 0;
     for (std::size_t a = 0; a < count; ++a) {
       if (particles_.kind[a] != Kind::fluid) continue;
-      const double rho = static_cast<double>(density_count_[a]) * density_quantum_;
+      const double rho = density_of(a);
       const double ratio = rho / scene_.atmosphere_density(real_coordinate(a, Dim - 1));
       worst = std::max(worst, std::fabs(ratio - 1.0));
       sum += ratio;
@@ -584,7 +586,7 @@ void Simulation<Dim, Number>::compute_pressure() {
   pressure_factor_ = begin_lifetimes<double>(pressure_storage_.get(), count);
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < count; ++a) {
-    const double rho = static_cast<double>(density_count_[a]) * density_quantum_;
+    const double rho = density_of(a);
     const double pressure = pair_pressure_of(a, rho);
     pressure_factor_[a] = pressure / (rho * rho);
     if (!std::isfinite(pressure_factor_[a]) || !(rho > 0)) failure_.record(particles_.id[a], "non-finite pressure (density not positive?)");
@@ -612,7 +614,7 @@ void Simulation<Dim, Number>::compute_impulses() {
     for (int axis = 0; axis < Dim; ++axis) {
       double acceleration = gravity_[axis];
       if (axis == Dim - 1 && background_.active()) {
-        const double rho = static_cast<double>(density_count_[a]) * density_quantum_;
+        const double rho = density_of(a);
         acceleration += background_.lift(real_coordinate(a, axis), rho);
       }
       if (acceleration == 0.0) continue;
@@ -964,7 +966,7 @@ EnergyReport Simulation<Dim, Number>::energy() {
   EnergyReport report;
   for (std::size_t a = 0; a < particles_.size(); ++a) {
     const double mass = particles_.mass[a];
-    const double rho = static_cast<double>(density_count_[a]) * density_quantum_;
+    const double rho = density_of(a);
     double internal = mass * eos_.internal_energy(rho, particles_.constant[a]);
     if (particles_.kind[a] == Kind::wall && eos_.type == EosType::liquid && rho < particles_.constant[a]) internal = 0;
     if (background_.active()) report.background += background_.energy(mass, real_coordinate(a, Dim - 1), rho);
@@ -1062,7 +1064,7 @@ StateRecord Simulation<Dim, Number>::export_state() {
     record.kind[id] = static_cast<std::uint8_t>(particles_.kind[a]);
     record.mass[id] = particles_.mass[a];
     record.constant[id] = particles_.constant[a];
-    const double rho = static_cast<double>(density_count_[a]) * density_quantum_;
+    const double rho = density_of(a);
     record.density[id] = rho;
     record.pressure[id] = pressure_of(a, rho);
     if (gas) {
