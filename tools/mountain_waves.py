@@ -26,6 +26,10 @@ Usage:
       [--sponge-bottom 19000] [--form hydrostatic|nonhydrostatic]
       [--profile-csv F] [--plot F.png] [--json]
   /usr/bin/python3 tools/mountain_waves.py --points X Z  (linear w, u' at one point)
+  /usr/bin/python3 tools/mountain_waves.py --startup-times T [T ...] --form hydrostatic
+      (no snapshots: the linear initial-value solution averaged over those
+      times in place of the model, against the steady form; what a model
+      that follows linear theory's own start-up exactly would score)
 """
 import argparse
 import json
@@ -98,6 +102,14 @@ def transient_w(args, cx, cz, times):
     return w / len(times), (model.z, flux / len(times))
 
 
+def pattern_metrics(model, linear):
+    """Correlation, relative rms error and peak ratio of two w fields."""
+    correlation = float(np.corrcoef(model, linear)[0, 1])
+    error = float(math.sqrt(np.mean((model - linear) ** 2)) / math.sqrt(np.mean(linear ** 2)))
+    peak_ratio = float(np.max(np.abs(model)) / np.max(np.abs(linear)))
+    return correlation, error, peak_ratio
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("snapshots", nargs="*")
@@ -121,6 +133,8 @@ def main():
     p.add_argument("--plot")
     p.add_argument("--json", action="store_true")
     p.add_argument("--points", nargs=2, type=float, metavar=("X", "Z"))
+    p.add_argument("--startup-times", nargs="+", type=float, metavar="T",
+                   help="without snapshots: the linear start-up averaged over these times (s) against the steady --form")
     args = p.parse_args()
     linear = Linear(args.flow, args.height, args.half_width, form="nonhydrostatic" if args.form == "transient" else args.form)
 
@@ -128,8 +142,19 @@ def main():
         u, w = linear.velocities(np.array([args.points[0]]), np.array([args.points[1]]))
         print(f"x={args.points[0]} z={args.points[1]} u'={u[0]:.6g} w={w[0]:.6g} m/s (M_L={linear.drag:.6g} N/m)")
         return
+    if args.startup_times:
+        if args.snapshots or args.form == "transient":
+            sys.exit("--startup-times takes no snapshots and a steady --form (hydrostatic or nonhydrostatic)")
+        cx = np.arange(-args.window + args.bin_x / 2, args.window, args.bin_x)
+        cz = np.arange(args.bin_z / 2, args.sponge_bottom, args.bin_z)
+        w_start, _ = transient_w(args, cx, cz, args.startup_times)
+        _, w_lin = linear.velocities(*np.meshgrid(cx, cz, indexing="ij"))
+        correlation, error, peak_ratio = pattern_metrics(w_start.ravel(), w_lin.ravel())
+        print(json.dumps({"startup_times_s": args.startup_times, "form": args.form, "w_pattern_correlation": correlation,
+                          "w_relative_rms_error": error, "w_peak_ratio": peak_ratio}))
+        return
     if not args.snapshots:
-        sys.exit("give snapshots, or --points X Z")
+        sys.exit("give snapshots, --points X Z, or --startup-times T ...")
 
     volume = args.spacing ** 2
     if args.band is None:
@@ -171,9 +196,7 @@ def main():
         _, w_lin = linear.velocities(X, Z)
     good = np.isfinite(w_model)
     a, b = w_model[good], w_lin[good]
-    correlation = float(np.corrcoef(a, b)[0, 1])
-    error = float(math.sqrt(np.mean((a - b) ** 2)) / math.sqrt(np.mean(b ** 2)))
-    peak_ratio = float(np.max(np.abs(a)) / np.max(np.abs(b)))
+    correlation, error, peak_ratio = pattern_metrics(a, b)
     in_range = (centres >= 1000.0) & (centres <= args.sponge_bottom)
     summary = {
         "snapshots": len(args.snapshots), "times_s": times, "form": args.form, "M_L_N_per_m": linear.drag,
