@@ -7,9 +7,13 @@
 # Schema: spacing_m, particles, dt_s, steps, wall_s (run, relaxation
 # included), particle_steps_per_s, max_speed_run_m_per_s, then the tool's
 # M_over_ML_{min,max,mean}_1km_to_zb, w_pattern_correlation,
-# w_relative_rms_error, w_peak_ratio, and the run's sponge rate (1/s) and
-# kernel support (spacings), both from the scene stored in its snapshots.
+# w_relative_rms_error, w_peak_ratio (w against the steady hydrostatic
+# solution), the same three against the linear initial-value problem at the
+# snapshots' times (startup_*), the run's sponge rate (1/s), kernel support
+# (spacings) and background pressure fraction, all three from the scene
+# stored in its snapshots.
 # Usage: bash bench/trex_resolution.sh SPACING_M [EXISTING_RUN_DIR]
+#   RESOLUTION_CSV overrides the output (default bench/results/trex_resolution.csv).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 spacing=$1
@@ -30,18 +34,32 @@ PY
 )
 metrics=$($python tools/mountain_waves.py $last_hour --spacing "$spacing" --json \
   --profile-csv "bench/results/trex_profile_dr$spacing.csv" --plot "docs/figures/trex_w_dr$spacing.png")
-out=bench/results/trex_resolution.csv
-[ -f "$out" ] || echo "spacing_m,particles,dt_s,steps,wall_s,particle_steps_per_s,max_speed_run_m_per_s,M_over_ML_min,M_over_ML_max,M_over_ML_mean,w_correlation,w_rms_error,w_peak_ratio,sponge_rate_per_s,support_spacings" > "$out"
-$python - "$summary" "$metrics" "$spacing" $last_hour >> "$out" <<'PY'
+rate=$($python - $last_hour <<'PY'
+import h5py, sys
+sys.path.insert(0, "tools")
+from snapshot_scene import scene_of
+print(scene_of(h5py.File(sys.argv[1], "r")).get("sponge", {}).get("rate", 0.005))
+PY
+)
+startup=$($python tools/mountain_waves.py $last_hour --spacing "$spacing" --json --form transient --sponge-rate "$rate")
+out=${RESOLUTION_CSV:-bench/results/trex_resolution.csv}
+header="spacing_m,particles,dt_s,steps,wall_s,particle_steps_per_s,max_speed_run_m_per_s,M_over_ML_min,M_over_ML_max,M_over_ML_mean,w_correlation,w_rms_error,w_peak_ratio,startup_correlation,startup_rms_error,startup_peak_ratio,sponge_rate_per_s,support_spacings,background_pressure_fraction"
+[ -f "$out" ] || echo "$header" > "$out"
+if [ "$(head -1 "$out")" != "$header" ]; then
+  echo "trex_resolution.sh: $out has another header (an older schema); set RESOLUTION_CSV to a new file" >&2
+  exit 2
+fi
+$python - "$summary" "$metrics" "$startup" "$spacing" "$rate" $last_hour >> "$out" <<'PY'
 import h5py, json, sys
 sys.path.insert(0, "tools")
 from snapshot_scene import scene_of
-s, m, spacing = json.loads(sys.argv[1]), json.loads(sys.argv[2]), sys.argv[3]
-scene = scene_of(h5py.File(sys.argv[4], "r"))
-rate = scene.get("sponge", {}).get("rate", 0.005)
+s, m, t, spacing, rate = json.loads(sys.argv[1]), json.loads(sys.argv[2]), json.loads(sys.argv[3]), sys.argv[4], float(sys.argv[5])
+scene = scene_of(h5py.File(sys.argv[6], "r"))
 support = scene.get("kernel", {}).get("support", 3.0)
+beta = scene.get("material", {}).get("background_pressure_fraction", 0.0)
 print(f"{spacing},{s['particles']},{s['dt']:.6g},{s['steps_done']},{s['wall_seconds']:.1f},{s['particle_steps_per_second']:.4g},"
       f"{s['max_speed_run']:.4g},{m['M_over_ML_min_1km_to_zb']:.4f},{m['M_over_ML_max_1km_to_zb']:.4f},"
-      f"{m['M_over_ML_mean_1km_to_zb']:.4f},{m['w_pattern_correlation']:.4f},{m['w_relative_rms_error']:.4f},{m['w_peak_ratio']:.4f},{rate:g},{support:g}")
+      f"{m['M_over_ML_mean_1km_to_zb']:.4f},{m['w_pattern_correlation']:.4f},{m['w_relative_rms_error']:.4f},{m['w_peak_ratio']:.4f},"
+      f"{t['w_pattern_correlation']:.4f},{t['w_relative_rms_error']:.4f},{t['w_peak_ratio']:.4f},{rate:g},{support:g},{beta:g}")
 PY
 tail -1 "$out"

@@ -1,0 +1,54 @@
+#!/usr/bin/python3
+"""Accuracy against cost for the T-REX baseline (issue 4): the relative rms
+error of w over the last hour, against the linear initial-value problem at
+the same times and against the steady hydrostatic solution, plotted over
+the run's wall time (left) and over the particle spacing (right), one
+point per row of the resolution CSV written by bench/trex_resolution.sh.
+
+    /usr/bin/python3 bench/plot_trex_resolution.py [CSV=bench/results/trex_resolution.csv]
+        [PNG=docs/figures/trex_resolution.png]
+"""
+import csv
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def main():
+    path = sys.argv[1] if len(sys.argv) > 1 else "bench/results/trex_resolution.csv"
+    png = sys.argv[2] if len(sys.argv) > 2 else "docs/figures/trex_resolution.png"
+    with open(path, newline="") as f:
+        rows = sorted(csv.DictReader(f), key=lambda r: -float(r["spacing_m"]))
+    # A run that does not resolve the ridge has no start-up comparison worth
+    # plotting (its correlation is near zero); it stays in the CSV.
+    rows = [r for r in rows if float(r["startup_correlation"]) > 0.5]
+    spacing = [float(r["spacing_m"]) for r in rows]
+    wall = [float(r["wall_s"]) for r in rows]
+    startup = [float(r["startup_rms_error"]) for r in rows]
+    steady = [float(r["w_rms_error"]) for r in rows]
+
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
+    for axis, x, label in ((ax[0], wall, "wall time of the 4 h run [s]"), (ax[1], spacing, "particle spacing dr [m]")):
+        axis.loglog(x, startup, "o-", label="against the linear start-up (same times)")
+        axis.loglog(x, steady, "s--", label="against the steady hydrostatic solution")
+        axis.set_xlabel(label)
+        axis.set_ylabel("relative rms error of w, 3-4 h")
+        axis.grid(True, which="both", alpha=0.3)
+    for x, y, dr in zip(wall, startup, spacing):
+        ax[0].annotate(f"{dr:g} m", (x, y), textcoords="offset points", xytext=(5, 5))
+    # Reference slope: first order in dr through the finest point.
+    ax[1].loglog(spacing, [startup[-1] * s / spacing[-1] for s in spacing], "k:", label="first order in dr")
+    ax[0].legend(fontsize=8)
+    ax[1].legend(fontsize=8)
+    fig.suptitle("T-REX baseline, support 5 dr: error of w against cost (wall times on one thread, shared machine)",
+                 fontsize=10)
+    fig.tight_layout()
+    fig.savefig(png, dpi=110)
+    print(f"wrote {png}")
+
+
+if __name__ == "__main__":
+    main()
