@@ -133,6 +133,9 @@ def main():
     p.add_argument("--plot")
     p.add_argument("--json", action="store_true")
     p.add_argument("--points", nargs=2, type=float, metavar=("X", "Z"))
+    p.add_argument("--linear-offset", nargs=2, type=float, default=[0.0, 0.0], metavar=("DX", "DZ"),
+                   help="evaluate the linear w at each bin centre plus (DX, DZ), m: how far the model's pattern "
+                        "stands from linear theory's (a diagnosis; the metrics of record use 0 0)")
     p.add_argument("--startup-times", nargs="+", type=float, metavar="T",
                    help="without snapshots: the linear start-up averaged over these times (s) against the steady --form")
     args = p.parse_args()
@@ -187,13 +190,13 @@ def main():
     ratio = flux / linear.drag
     # w against linear theory on the bin centres, averaged over the snapshots.
     cx, cz = 0.5 * (ex[1:] + ex[:-1]), 0.5 * (ez[1:] + ez[:-1])
-    X, Z = np.meshgrid(cx, cz, indexing="ij")
     w_model = np.where(counts > 0, w_sum / np.maximum(counts, 1), np.nan)
+    lx, lz = cx + args.linear_offset[0], cz + args.linear_offset[1]
     linear_flux = None
     if args.form == "transient":
-        w_lin, linear_flux = transient_w(args, cx, cz, times)
+        w_lin, linear_flux = transient_w(args, lx, lz, times)
     else:
-        _, w_lin = linear.velocities(X, Z)
+        _, w_lin = linear.velocities(*np.meshgrid(lx, lz, indexing="ij"))
     good = np.isfinite(w_model)
     a, b = w_model[good], w_lin[good]
     correlation, error, peak_ratio = pattern_metrics(a, b)
