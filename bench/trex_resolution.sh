@@ -34,11 +34,14 @@ PY
 )
 metrics=$($python tools/mountain_waves.py $last_hour --spacing "$spacing" --json \
   --profile-csv "bench/results/trex_profile_dr$spacing.csv" --plot "docs/figures/trex_w_dr$spacing.png")
-rate=$($python - $last_hour <<'PY'
+# The run's sponge rate, kernel support and beta, from the scene stored in its snapshots.
+read -r rate support beta < <($python - $last_hour <<'PY'
 import h5py, sys
 sys.path.insert(0, "tools")
 from snapshot_scene import scene_of
-print(scene_of(h5py.File(sys.argv[1], "r")).get("sponge", {}).get("rate", 0.005))
+scene = scene_of(h5py.File(sys.argv[1], "r"))
+print(scene.get("sponge", {}).get("rate", 0.005), scene.get("kernel", {}).get("support", 3.0),
+      scene.get("material", {}).get("background_pressure_fraction", 0.0))
 PY
 )
 startup=$($python tools/mountain_waves.py $last_hour --spacing "$spacing" --json --form transient --sponge-rate "$rate")
@@ -49,14 +52,10 @@ if [ "$(head -1 "$out")" != "$header" ]; then
   echo "trex_resolution.sh: $out has another header (an older schema); set RESOLUTION_CSV to a new file" >&2
   exit 2
 fi
-$python - "$summary" "$metrics" "$startup" "$spacing" "$rate" $last_hour >> "$out" <<'PY'
-import h5py, json, sys
-sys.path.insert(0, "tools")
-from snapshot_scene import scene_of
-s, m, t, spacing, rate = json.loads(sys.argv[1]), json.loads(sys.argv[2]), json.loads(sys.argv[3]), sys.argv[4], float(sys.argv[5])
-scene = scene_of(h5py.File(sys.argv[6], "r"))
-support = scene.get("kernel", {}).get("support", 3.0)
-beta = scene.get("material", {}).get("background_pressure_fraction", 0.0)
+$python - "$summary" "$metrics" "$startup" "$spacing" "$rate" "$support" "$beta" >> "$out" <<'PY'
+import json, sys
+s, m, t, spacing = json.loads(sys.argv[1]), json.loads(sys.argv[2]), json.loads(sys.argv[3]), sys.argv[4]
+rate, support, beta = (float(v) for v in sys.argv[5:8])
 print(f"{spacing},{s['particles']},{s['dt']:.6g},{s['steps_done']},{s['wall_seconds']:.1f},{s['particle_steps_per_second']:.4g},"
       f"{s['max_speed_run']:.4g},{m['M_over_ML_min_1km_to_zb']:.4f},{m['M_over_ML_max_1km_to_zb']:.4f},"
       f"{m['M_over_ML_mean_1km_to_zb']:.4f},{m['w_pattern_correlation']:.4f},{m['w_relative_rms_error']:.4f},{m['w_peak_ratio']:.4f},"

@@ -145,11 +145,13 @@ def main():
         u, w = linear.velocities(np.array([args.points[0]]), np.array([args.points[1]]))
         print(f"x={args.points[0]} z={args.points[1]} u'={u[0]:.6g} w={w[0]:.6g} m/s (M_L={linear.drag:.6g} N/m)")
         return
+    # The w bins (edges and centres) within the window and below the sponge.
+    ex = np.arange(-args.window, args.window + 1e-9, args.bin_x)
+    ez = np.arange(0.0, args.sponge_bottom + 1e-9, args.bin_z)
+    cx, cz = 0.5 * (ex[1:] + ex[:-1]), 0.5 * (ez[1:] + ez[:-1])
     if args.startup_times:
         if args.snapshots or args.form == "transient":
             sys.exit("--startup-times takes no snapshots and a steady --form (hydrostatic or nonhydrostatic)")
-        cx = np.arange(-args.window + args.bin_x / 2, args.window, args.bin_x)
-        cz = np.arange(args.bin_z / 2, args.sponge_bottom, args.bin_z)
         w_start, _ = transient_w(args, cx, cz, args.startup_times)
         _, w_lin = linear.velocities(*np.meshgrid(cx, cz, indexing="ij"))
         correlation, error, peak_ratio = pattern_metrics(w_start.ravel(), w_lin.ravel())
@@ -165,8 +167,6 @@ def main():
     bands = np.arange(0.0, 26000.0 + 1e-9, args.band)
     centres = 0.5 * (bands[1:] + bands[:-1])
     flux = np.zeros(len(centres))
-    ex = np.arange(-args.window, args.window + 1e-9, args.bin_x)
-    ez = np.arange(0.0, args.sponge_bottom + 1e-9, args.bin_z)
     w_sum = np.zeros((len(ex) - 1, len(ez) - 1))
     counts = np.zeros_like(w_sum)
     times = []
@@ -189,7 +189,6 @@ def main():
     flux /= len(args.snapshots)
     ratio = flux / linear.drag
     # w against linear theory on the bin centres, averaged over the snapshots.
-    cx, cz = 0.5 * (ex[1:] + ex[:-1]), 0.5 * (ez[1:] + ez[:-1])
     w_model = np.where(counts > 0, w_sum / np.maximum(counts, 1), np.nan)
     lx, lz = cx + args.linear_offset[0], cz + args.linear_offset[1]
     linear_flux = None
