@@ -2,8 +2,8 @@
 """How far a T-REX run's w pattern stands from linear theory's start-up
 (issue 4): w binned as in tools/mountain_waves.py (2 km x 500 m, within
 40 km of the crest, below 19 km) over the snapshots of one window, against
-the linear initial-value solution at the same times evaluated DZ lower,
-for a list of DZ. The same figures as `tools/mountain_waves.py SNAPSHOTS
+the linear initial-value solution at the same times and the same
+particles (binned alike), evaluated DZ lower, for a list of DZ. The same figures as `tools/mountain_waves.py SNAPSHOTS
 --form transient --linear-offset 0 -DZ`, one linear solve for all offsets.
 
     /usr/bin/python3 bench/trex_linear_offset.py RUN_DIR START_S END_S [--height H_M]
@@ -20,10 +20,9 @@ import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools"))
-from linear_transient import Transient  # noqa: E402
-from mountain_waves import pattern_metrics, read_snapshot, wrap  # noqa: E402
+from mountain_waves import pattern_metrics, read_snapshot, transient_fields, wrap  # noqa: E402
 
-CREST, PERIOD, SPONGE_BOTTOM = 200000.0, 400000.0, 19000.0
+CREST, PERIOD, SPONGE_BOTTOM, WINDOW, BIN_X, BIN_Z = 200000.0, 400000.0, 19000.0, 40000.0, 2000.0, 500.0
 
 
 def main():
@@ -35,32 +34,35 @@ def main():
     p.add_argument("--offsets", nargs="+", type=float, default=[0, 25, 50, 75, 100, 125, 150, 200, 250],
                    help="how much lower the linear field is evaluated, m")
     args = p.parse_args()
-    ex, ez = np.arange(-40000.0, 40000.0 + 1e-9, 2000.0), np.arange(0.0, SPONGE_BOTTOM + 1e-9, 500.0)
-    cx, cz = 0.5 * (ex[1:] + ex[:-1]), 0.5 * (ez[1:] + ez[:-1])
-    w_sum, counts, times = np.zeros((len(cx), len(cz))), np.zeros((len(cx), len(cz))), []
+    ex, ez = np.arange(-WINDOW, WINDOW + 1e-9, BIN_X), np.arange(0.0, SPONGE_BOTTOM + 1e-9, BIN_Z)
+    w_sum, counts, samples = np.zeros((len(ex) - 1, len(ez) - 1)), np.zeros((len(ex) - 1, len(ez) - 1)), []
     for path in sorted(glob.glob(os.path.join(args.run, "trex_baseline_0*.h5"))):
         if not args.start - 10 <= float(h5py.File(path, "r").attrs["time"]) <= args.end + 10:
             continue
         x, v, _, time = read_snapshot(path)
-        times.append(time)
-        dx = wrap(x[:, 0] - CREST, PERIOD)
-        w_sum += np.histogram2d(dx, x[:, 1], bins=[ex, ez], weights=v[:, 1])[0]
-        counts += np.histogram2d(dx, x[:, 1], bins=[ex, ez])[0]
-    if not times:
+        dx, z = wrap(x[:, 0] - CREST, PERIOD), x[:, 1]
+        inside = (np.abs(dx) <= WINDOW) & (z <= SPONGE_BOTTOM)
+        samples.append((time, dx[inside], z[inside]))
+        w_sum += np.histogram2d(dx, z, bins=[ex, ez], weights=v[:, 1])[0]
+        counts += np.histogram2d(dx, z, bins=[ex, ez])[0]
+    if not samples:
         sys.exit(f"trex_linear_offset.py: no snapshots of {args.run} between {args.start} and {args.end} s")
-    w_model = w_sum / np.maximum(counts, 1)
-    linear = Transient(flow=20.0, height=args.height, half_width=10000.0, crest=CREST, period=PERIOD,
-                       sponge_bottom=SPONGE_BOTTOM, sponge_rate=0.005)
-    w_linear = {dz: np.zeros_like(w_model) for dz in args.offsets}
-    for time in sorted(times):
-        linear.advance(time, 5.0)
-        field = linear.w_field(cx + CREST)
+    good = counts > 0
+    w_model = w_sum[good] / counts[good]
+    # The linear start-up at each particle (as tools/mountain_waves.py takes it), DZ lower.
+    settings = argparse.Namespace(flow=20.0, height=args.height, half_width=10000.0, crest=CREST, period=PERIOD,
+                                  sponge_bottom=SPONGE_BOTTOM, sponge_rate=0.005, window=WINDOW, bin_x=BIN_X)
+    by_time = {time: (dx, z) for time, dx, z in samples}
+    w_linear = {dz: np.zeros_like(w_sum) for dz in args.offsets}
+    for time, interpolate, _, _ in transient_fields(settings, by_time):
+        dx, z = by_time[time]
         for dz in args.offsets:
-            w_linear[dz] += np.array([np.interp(cz - dz, linear.z, column) for column in field.T])
+            w_linear[dz] += np.histogram2d(dx, z, bins=[ex, ez], weights=interpolate(dx, z - dz))[0]
+    times = list(by_time)
     print(f"# {args.run}, {len(times)} snapshots {min(times):.0f}-{max(times):.0f} s, h_m {args.height:g} m")
     print("offset_m,correlation,relative_rms_error,peak_ratio")
     for dz in args.offsets:
-        correlation, error, peak = pattern_metrics(w_model.ravel(), (w_linear[dz] / len(times)).ravel())
+        correlation, error, peak = pattern_metrics(w_model, w_linear[dz][good] / counts[good])
         print(f"{dz:g},{correlation:.4f},{error:.4f},{peak:.3f}")
 
 

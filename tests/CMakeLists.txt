@@ -32,3 +32,6 @@ add_test(NAME cli_stability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_stabili
 # free-mode dispersion, steady flux against its closed form, the
 # initial-value flux settling at the steady one.
 add_test(NAME linear_theory COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/linear_transient.py --self-check)
+# The w metric itself: exact linear w on displaced particle layers scores
+# exactly when the linear w is taken at the particles (docs/mountain-waves.md, section 3).
+add_test(NAME mountain_wave_metrics COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/mountain_waves.py --self-check)

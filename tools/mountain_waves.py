@@ -16,9 +16,10 @@ From snapshots (HDF5, docs/snapshot-format.md), crest at x_c:
   M(z) = sum over gas particles in a height band of m_a (u_a - U) w_a / dz
          (m_a = rho_bar V_a, so this is the integral of rho_bar u' w' dx),
          averaged over the given snapshots, normalised by M_L;
-  w binned on a grid (default 2 km x 500 m), against the linear w on the
-  same bin centres for |x - x_c| <= 40 km and z <= z_b: pattern
-  correlation, relative rms error, peak |w| ratio.
+  w binned on a grid (default 2 km x 500 m) for |x - x_c| <= 40 km and
+  z <= z_b, against the linear w taken at the same particles and binned
+  the same way (--sample centres: at the bin centres, as before
+  2026-12-14): pattern correlation, relative rms error, peak |w| ratio.
 
 Usage:
   /usr/bin/python3 tools/mountain_waves.py SNAPSHOT.h5 [MORE.h5 ...]
@@ -58,13 +59,22 @@ class Linear:
             k = np.linspace(0.0, 40.0 / self.a, 8001)[None, :]
             m = np.where(k < self.l, np.sqrt(np.maximum(self.l ** 2 - k ** 2, 0.0)),
                          1j * np.sqrt(np.maximum(k ** 2 - self.l ** 2, 0.0)))
-            integrand = self.hm * self.a * np.exp(-k * self.a) * np.exp(1j * (k * x.reshape(-1, 1) + m * z.reshape(-1, 1)))
-            value = np.trapz(integrand, k, axis=1).real.reshape(x.shape)
+            flat_x, flat_z = x.reshape(-1, 1), z.reshape(-1, 1)
+            value = np.empty(flat_x.shape[0])
+            for first in range(0, len(value), 1000):  # in chunks: 8001 wavenumbers per point
+                chunk = slice(first, first + 1000)
+                integrand = self.hm * self.a * np.exp(-k * self.a) * np.exp(1j * (k * flat_x[chunk] + m * flat_z[chunk]))
+                value[chunk] = np.trapz(integrand, k, axis=1).real
+            value = value.reshape(x.shape)
         return value * np.exp(z / (2.0 * self.H))
+
+    def vertical_velocity(self, x, z, step=1.0):
+        """w by a centred difference of eta (m), times U."""
+        return self.U * (self.eta(np.asarray(x) + step, z) - self.eta(np.asarray(x) - step, z)) / (2 * step)
 
     def velocities(self, x, z, step=1.0):
         """(u', w) by centred differences of eta (m), times U."""
-        w = self.U * (self.eta(np.asarray(x) + step, z) - self.eta(np.asarray(x) - step, z)) / (2 * step)
+        w = self.vertical_velocity(x, z, step)
         # d/dz of eta without the density factor, then the factor (as PHYSICS.md writes it).
         factor = np.exp(np.asarray(z, float) / (2.0 * self.H))
         bare = lambda zz: self.eta(x, zz) / np.exp(np.asarray(zz, float) / (2.0 * self.H))
@@ -102,12 +112,102 @@ def transient_w(args, cx, cz, times):
     return w / len(times), (model.z, flux / len(times))
 
 
+def transient_fields(args, times):
+    """The linear initial-value problem at each of the times, in order, as
+    (time, interpolate, levels, flux / M_L): interpolate(dx, z) is w at the
+    points x = crest + dx, z; the flux is on the levels. The field is
+    computed on 200 m columns and 100 m levels and interpolated bilinearly:
+    within 2.1e-4 of max |w| between the columns (--self-check)."""
+    from linear_transient import Transient
+    from scipy.interpolate import RegularGridInterpolator
+    model = Transient(flow=args.flow, height=args.height, half_width=args.half_width, crest=args.crest,
+                      period=args.period, sponge_bottom=args.sponge_bottom, sponge_rate=args.sponge_rate)
+    columns = np.arange(-args.window - 2 * args.bin_x, args.window + 2 * args.bin_x + 1e-9, 200.0)
+    for time in sorted(times):
+        model.advance(time, 5.0)
+        grid = RegularGridInterpolator((model.z, columns), model.w_field(columns + args.crest),
+                                       bounds_error=False, fill_value=None)
+        yield time, (lambda dx, z, grid=grid: grid(np.column_stack([z, dx]))), model.z, model.flux() / model.drag
+
+
+def transient_w_at(args, samples):
+    """Linear start-up w at the particles of each snapshot, samples holding
+    (time, x - crest, z) per snapshot: one array per snapshot, and M(z)/M_L
+    averaged over the times."""
+    order = sorted(range(len(samples)), key=lambda i: samples[i][0])
+    values, flux = [None] * len(samples), 0.0
+    for index, (_, interpolate, levels, profile) in zip(order, transient_fields(args, [samples[i][0] for i in order])):
+        values[index] = interpolate(samples[index][1], samples[index][2])
+        flux = flux + profile
+    return values, (levels, flux / len(samples))
+
+
+def bin_mean(samples, values, ex, ez):
+    """Mean of values per bin over all snapshots, samples holding (time,
+    x - crest, z) per snapshot and values one array per snapshot; NaN
+    where a bin holds no particle."""
+    total, counts = np.zeros((len(ex) - 1, len(ez) - 1)), np.zeros((len(ex) - 1, len(ez) - 1))
+    for (_, dx, z), value in zip(samples, values):
+        total += np.histogram2d(dx, z, bins=[ex, ez], weights=value)[0]
+        counts += np.histogram2d(dx, z, bins=[ex, ez])[0]
+    return np.where(counts > 0, total / np.maximum(counts, 1), np.nan)
+
+
 def pattern_metrics(model, linear):
     """Correlation, relative rms error and peak ratio of two w fields."""
     correlation = float(np.corrcoef(model, linear)[0, 1])
     error = float(math.sqrt(np.mean((model - linear) ** 2)) / math.sqrt(np.mean(linear ** 2)))
     peak_ratio = float(np.max(np.abs(model)) / np.max(np.abs(linear)))
     return correlation, error, peak_ratio
+
+
+def self_check():
+    """The metric on an exact linear model: a snapshot of particle layers
+    500 m apart, displaced by linear theory's own eta and carrying its w,
+    scored by this tool end to end. Taken at the particles, the linear w
+    must score exactly; taken at the bin centres it does not (the layers'
+    displacement reads as error). And the start-up's bilinear
+    interpolation must stay within 2e-3 of its field."""
+    import subprocess
+    import tempfile
+    import h5py
+    failures = []
+    linear = Linear(20.0, 100.0, 10000.0, form="hydrostatic")
+    x0, z0 = np.meshgrid(np.arange(-60250.0, 60250.0, 500.0), np.arange(250.0, 25750.0, 500.0), indexing="ij")
+    dx, z = x0.ravel(), (z0 + linear.eta(x0, z0)).ravel()
+    w = linear.vertical_velocity(dx, z)
+    with tempfile.TemporaryDirectory() as folder:
+        path = f"{folder}/exact_linear.h5"
+        with h5py.File(path, "w") as f:
+            f.attrs["time"] = 3600.0
+            f["fields/x"] = np.column_stack([dx + 200000.0, z])
+            f["fields/v"] = np.column_stack([np.full_like(w, 20.0), w])
+            f["fields/kind"] = np.zeros(len(w), dtype=np.int32)
+        errors = {}
+        for sample in ("particles", "centres"):
+            out = subprocess.run([sys.executable, __file__, path, "--json", "--sample", sample],
+                                 capture_output=True, text=True, check=True).stdout
+            errors[sample] = json.loads(out)["w_relative_rms_error"]
+    print(f"exact linear w on displaced 500 m layers, scored from a snapshot: relative rms error "
+          f"{errors['particles']:.1e} taken at the particles (limit 1e-12), {errors['centres']:.3f} at the bin "
+          f"centres (the artefact the particles remove; more than 0.03 expected)")
+    if errors["particles"] > 1e-12 or errors["centres"] < 0.03:
+        failures.append("sampling")
+    settings = argparse.Namespace(flow=20.0, height=100.0, half_width=10000.0, crest=200000.0, period=400000.0,
+                                  sponge_bottom=19000.0, sponge_rate=0.005, window=40000.0, bin_x=2000.0)
+    from linear_transient import Transient
+    reference = Transient(flow=20.0, height=100.0, half_width=10000.0, crest=200000.0, period=400000.0,
+                          sponge_bottom=19000.0, sponge_rate=0.005)
+    reference.advance(1800.0, 5.0)
+    points = np.linspace(-39950.0, 39950.0, 81) + 37.0  # off the 200 m columns
+    direct = reference.w_field(points + 200000.0)  # on the levels
+    _, interpolate, levels, _ = next(transient_fields(settings, [1800.0]))
+    px, pz = np.meshgrid(points, levels, indexing="xy")
+    spread = np.abs(interpolate(px.ravel(), pz.ravel()).reshape(direct.shape) - direct).max() / np.abs(direct).max()
+    print(f"start-up w interpolated between 200 m columns: largest difference {spread:.1e} of max |w| (limit 2e-3)")
+    if spread > 2e-3:
+        failures.append("interpolation")
+    return failures
 
 
 def main():
@@ -133,12 +233,24 @@ def main():
     p.add_argument("--plot")
     p.add_argument("--json", action="store_true")
     p.add_argument("--points", nargs=2, type=float, metavar=("X", "Z"))
+    p.add_argument("--sample", choices=["particles", "centres"], default="particles",
+                   help="where the linear w is taken before binning: at the particles the model's w comes from "
+                        "(like with like), or at the bin centres (the figures before 2026-12-14; with one particle "
+                        "layer per bin the layer's displacement by the wave itself then reads as model error: "
+                        "0.10 relative rms for exact linear w on the 500 m lattice, docs/mountain-waves.md)")
+    p.add_argument("--exact-linear", action="store_true",
+                   help="score the linear w of --form taken at the snapshots' particles in place of the model's w "
+                        "(M(z) stays the model's): what the metric gives an exact linear model on this lattice")
     p.add_argument("--linear-offset", nargs=2, type=float, default=[0.0, 0.0], metavar=("DX", "DZ"),
-                   help="evaluate the linear w at each bin centre plus (DX, DZ), m: how far the model's pattern "
+                   help="evaluate the linear w at each particle (each bin centre with --sample centres) plus (DX, DZ), m: how far the model's pattern "
                         "stands from linear theory's (a diagnosis; the metrics of record use 0 0)")
+    p.add_argument("--self-check", action="store_true", help="check the metric itself (the test suite runs this)")
     p.add_argument("--startup-times", nargs="+", type=float, metavar="T",
                    help="without snapshots: the linear start-up averaged over these times (s) against the steady --form")
     args = p.parse_args()
+    if args.self_check:
+        failures = self_check()
+        sys.exit(f"mountain_waves.py self-check failed: {', '.join(failures)}" if failures else 0)
     linear = Linear(args.flow, args.height, args.half_width, form="nonhydrostatic" if args.form == "transient" else args.form)
 
     if args.points:
@@ -167,9 +279,7 @@ def main():
     bands = np.arange(0.0, 26000.0 + 1e-9, args.band)
     centres = 0.5 * (bands[1:] + bands[:-1])
     flux = np.zeros(len(centres))
-    w_sum = np.zeros((len(ex) - 1, len(ez) - 1))
-    counts = np.zeros_like(w_sum)
-    times = []
+    times, samples, model_w = [], [], []
     for path in args.snapshots:
         x, v, mass, time = read_snapshot(path)
         times.append(time)
@@ -182,17 +292,28 @@ def main():
         index = np.digitize(z, bands) - 1
         ok = (index >= 0) & (index < len(centres))
         flux += np.bincount(index[ok], weights=(mass * u_prime * w)[ok], minlength=len(centres)) / args.band
-        s, _, _ = np.histogram2d(dx, z, bins=[ex, ez], weights=w)
-        c, _, _ = np.histogram2d(dx, z, bins=[ex, ez])
-        w_sum += s
-        counts += c
+        inside = (np.abs(dx) <= args.window) & (z <= args.sponge_bottom)
+        samples.append((time, dx[inside], z[inside]))
+        model_w.append(w[inside])
     flux /= len(args.snapshots)
     ratio = flux / linear.drag
-    # w against linear theory on the bin centres, averaged over the snapshots.
-    w_model = np.where(counts > 0, w_sum / np.maximum(counts, 1), np.nan)
+    if args.exact_linear:
+        # Linear theory's own w at the particles in place of the model's.
+        model_w = transient_w_at(args, samples)[0] if args.form == "transient" else \
+            [linear.vertical_velocity(dx, z) for _, dx, z in samples]
+    # w against linear theory, averaged over the snapshots.
+    w_model = bin_mean(samples, model_w, ex, ez)
     lx, lz = cx + args.linear_offset[0], cz + args.linear_offset[1]
     linear_flux = None
-    if args.form == "transient":
+    if args.sample == "particles":
+        # The linear w where each particle is, binned as the model's w is.
+        shifted = [(time, dx + args.linear_offset[0], z + args.linear_offset[1]) for time, dx, z in samples]
+        if args.form == "transient":
+            values, linear_flux = transient_w_at(args, shifted)
+        else:
+            values = [linear.vertical_velocity(dx, z) for _, dx, z in shifted]
+        w_lin = bin_mean(samples, values, ex, ez)
+    elif args.form == "transient":
         w_lin, linear_flux = transient_w(args, lx, lz, times)
     else:
         _, w_lin = linear.velocities(*np.meshgrid(lx, lz, indexing="ij"))
@@ -201,7 +322,7 @@ def main():
     correlation, error, peak_ratio = pattern_metrics(a, b)
     in_range = (centres >= 1000.0) & (centres <= args.sponge_bottom)
     summary = {
-        "snapshots": len(args.snapshots), "times_s": times, "form": args.form, "M_L_N_per_m": linear.drag,
+        "snapshots": len(args.snapshots), "times_s": times, "form": args.form, "sample": args.sample, "M_L_N_per_m": linear.drag,
         "M_over_ML_min_1km_to_zb": float(ratio[in_range].min()), "M_over_ML_max_1km_to_zb": float(ratio[in_range].max()),
         "M_over_ML_mean_1km_to_zb": float(ratio[in_range].mean()),
         "w_pattern_correlation": correlation, "w_relative_rms_error": error, "w_peak_ratio": peak_ratio,
