@@ -4,11 +4,15 @@ error of w over the last hour, against the linear initial-value problem at
 the same times and against the steady hydrostatic solution, plotted over
 the run's wall time (left) and over the particle spacing (right), one
 point per row of the resolution CSV written by bench/trex_resolution.sh.
+With the self-convergence CSV of bench/trex_self_convergence.py beside it,
+the right panel also shows each spacing's discretisation part and the
+residual left at dr -> 0.
 
     /usr/bin/python3 bench/plot_trex_resolution.py [CSV=bench/results/trex_resolution.csv]
-        [PNG=docs/figures/trex_resolution.png]
+        [PNG=docs/figures/trex_resolution.png] [SELF_CONVERGENCE_CSV=bench/results/trex_self_convergence.csv]
 """
 import csv
+import os
 import sys
 
 import matplotlib
@@ -41,9 +45,19 @@ def main():
         ax[0].annotate(f"{dr:g} m", (x, y), textcoords="offset points", xytext=(5, 5))
     # Reference slope: first order in dr through the finest point.
     ax[1].loglog(spacing, [startup[-1] * s / spacing[-1] for s in spacing], "k:", label="first order in dr")
+    convergence = sys.argv[3] if len(sys.argv) > 3 else "bench/results/trex_self_convergence.csv"
+    if os.path.exists(convergence):
+        with open(convergence, newline="") as f:
+            parts = list(csv.DictReader(f))
+        points = [r for r in parts if r["spacing_m"] != "0"]
+        ax[1].loglog([float(r["spacing_m"]) for r in points], [float(r["discretisation_part"]) for r in points],
+                     "^-", color="C2", label="discretisation part (self-convergence)")
+        floor = [float(r["residual"]) for r in parts if r["spacing_m"] == "0"]
+        if floor:
+            ax[1].axhline(floor[0], color="C2", ls=":", label="left at dr -> 0 (not the spacing)")
     ax[0].legend(fontsize=8)
     ax[1].legend(fontsize=8)
-    fig.suptitle("T-REX baseline, support 5 dr: error of w against cost (wall times on one thread, shared machine)",
+    fig.suptitle("T-REX baseline, support 5 dr, beta = 0.998: error of w against cost (wall times on one thread, shared machine)",
                  fontsize=10)
     fig.tight_layout()
     fig.savefig(png, dpi=110)

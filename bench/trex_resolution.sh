@@ -11,7 +11,10 @@
 # solution), the same three against the linear initial-value problem at the
 # snapshots' times (startup_*), the run's sponge rate (1/s), kernel support
 # (spacings) and background pressure fraction, all three from the scene
-# stored in its snapshots.
+# stored in its snapshots, and where the linear w was taken (w_sample:
+# "particles", at the particles the model's w comes from, since
+# 2026-12-14; the rows before were taken at the bin centres and are in
+# trex_resolution_support5_b998_centres.csv).
 # Usage: bash bench/trex_resolution.sh SPACING_M [EXISTING_RUN_DIR]
 #   RESOLUTION_CSV overrides the output (default bench/results/trex_resolution.csv).
 set -euo pipefail
@@ -46,7 +49,7 @@ PY
 )
 startup=$($python tools/mountain_waves.py $last_hour --spacing "$spacing" --json --form transient --sponge-rate "$rate")
 out=${RESOLUTION_CSV:-bench/results/trex_resolution.csv}
-header="spacing_m,particles,dt_s,steps,wall_s,particle_steps_per_s,max_speed_run_m_per_s,M_over_ML_min,M_over_ML_max,M_over_ML_mean,w_correlation,w_rms_error,w_peak_ratio,startup_correlation,startup_rms_error,startup_peak_ratio,sponge_rate_per_s,support_spacings,background_pressure_fraction"
+header="spacing_m,particles,dt_s,steps,wall_s,particle_steps_per_s,max_speed_run_m_per_s,M_over_ML_min,M_over_ML_max,M_over_ML_mean,w_correlation,w_rms_error,w_peak_ratio,startup_correlation,startup_rms_error,startup_peak_ratio,sponge_rate_per_s,support_spacings,background_pressure_fraction,w_sample"
 [ -f "$out" ] || echo "$header" > "$out"
 if [ "$(head -1 "$out")" != "$header" ]; then
   echo "trex_resolution.sh: $out has another header (an older schema); set RESOLUTION_CSV to a new file" >&2
@@ -59,6 +62,7 @@ rate, support, beta = (float(v) for v in sys.argv[5:8])
 print(f"{spacing},{s['particles']},{s['dt']:.6g},{s['steps_done']},{s['wall_seconds']:.1f},{s['particle_steps_per_second']:.4g},"
       f"{s['max_speed_run']:.4g},{m['M_over_ML_min_1km_to_zb']:.4f},{m['M_over_ML_max_1km_to_zb']:.4f},"
       f"{m['M_over_ML_mean_1km_to_zb']:.4f},{m['w_pattern_correlation']:.4f},{m['w_relative_rms_error']:.4f},{m['w_peak_ratio']:.4f},"
-      f"{t['w_pattern_correlation']:.4f},{t['w_relative_rms_error']:.4f},{t['w_peak_ratio']:.4f},{rate:g},{support:g},{beta:g}")
+      f"{t['w_pattern_correlation']:.4f},{t['w_relative_rms_error']:.4f},{t['w_peak_ratio']:.4f},{rate:g},{support:g},{beta:g},"
+      f"{m['sample']}")
 PY
 tail -1 "$out"
