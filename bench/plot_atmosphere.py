@@ -35,7 +35,7 @@ def rest_speed():
     t = np.array([float(r["time_s"]) for r in data]) / 3600.0
     v = np.array([float(r["max_speed_m_per_s"]) for r in data])
     fig, ax = plt.subplots(figsize=(7, 3.6))
-    ax.semilogy(t, v, "k-", lw=1, label="max |v| of the gas (revsph, dr = 500 m, support 5 dr, beta = 0.998, density-matched)")
+    ax.semilogy(t, v, "k-", lw=1, label="max |v| of the gas (revsph, dr = 500 m, support 5 dr, beta = 0.995, density-matched)")
     ax.axhline(1e-4, color="r", lw=1, ls="--", label="acceptance: 1e-4 m/s")
     ax.set_xlabel("simulated time (h)")
     ax.set_ylabel("max |v - U| (m/s)")
@@ -47,8 +47,8 @@ def rest_speed():
 
 # Readable names of the bench/gravity_wave_modes.sh tags.
 labels = {"wellbalanced1": "support 4 dr, beta 1", "support5": "support 5 dr, beta 1",
-          "support5_b995_matched": "support 5 dr, beta 0.995, matched",
-          "support5_b998_matched": "support 5 dr, beta 0.998, matched (the scenes')"}
+          "support5_b995_matched": "support 5 dr, beta 0.995, matched (the scenes')",
+          "support5_b998_matched": "support 5 dr, beta 0.998, matched"}
 
 
 def dispersion():

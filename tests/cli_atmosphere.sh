@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # The atmosphere scenes end to end (issue 4), short versions:
 #  - atmosphere_rest holds its rest state: 1 h of free run below 1e-5 m/s
-#    (measured 5.6e-7 over 1 h and 1.5e-6 over 4 h with the density-matched
-#    start and beta = 0.998; the acceptance figure is 1e-4 over 4 h);
+#    (measured 5.4e-7 over 1 h and 9.0e-7 over 4 h with the density-matched
+#    start and beta = 0.995; the acceptance figure is 1e-4 over 4 h);
 #  - gravity_wave_modes: the default mode (20 km, n = 3) oscillates within
-#    2% of the isothermal compressible dispersion relation (measured -0.12%
+#    2% of the isothermal compressible dispersion relation (measured -0.05%
 #    over 25 min);
 #  - flow over conveyed terrain walls without the sponge is bit-reversible.
 set -eu

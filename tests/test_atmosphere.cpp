@@ -54,7 +54,7 @@ TEST_CASE("over the ridge, density matching puts the start in the discrete equil
   // at the scene's 500 m): the lift beta B/(H rho) falls short of g and the
   // gas starts to move. With the gas masses matched each particle's density
   // is rho(z) and its pressure the background. At beta = 1 that is the
-  // discrete equilibrium; the scenes' beta = 0.998 leaves 0.2% of B in the
+  // discrete equilibrium; the scenes' beta = 0.995 leaves 0.5% of B in the
   // pair force, which the sheared lattice does not balance exactly (that
   // part is the relaxation's), so beta is pinned to 1 here.
   const auto start_of = [](long long sweeps) {
