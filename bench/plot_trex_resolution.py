@@ -57,8 +57,9 @@ def main():
             ax[1].axhline(floor[0], color="C2", ls=":", label="left at dr -> 0 (not the spacing)")
     ax[0].legend(fontsize=8)
     ax[1].legend(fontsize=8)
-    fig.suptitle("T-REX baseline, support 5 dr, beta = 0.998: error of w against cost (wall times on one thread, shared machine)",
-                 fontsize=10)
+    betas = ", ".join(sorted({r.get("background_pressure_fraction", "?") for r in rows}))
+    fig.suptitle(f"T-REX baseline, support 5 dr, beta = {betas}: error of w against cost "
+                 "(wall times on one thread, shared machine)", fontsize=10)
     fig.tight_layout()
     fig.savefig(png, dpi=110)
     print(f"wrote {png}")

@@ -3,8 +3,9 @@
 (issue 4): w binned as in tools/mountain_waves.py (2 km x 500 m, within
 40 km of the crest, below 19 km) over the snapshots of one window, against
 the linear initial-value solution at the same times and the same
-particles (binned alike), evaluated DZ lower, for a list of DZ. The same figures as `tools/mountain_waves.py SNAPSHOTS
---form transient --linear-offset 0 -DZ`, one linear solve for all offsets.
+particles (binned alike), evaluated DZ lower, for a list of DZ. The same
+figures as `tools/mountain_waves.py SNAPSHOTS --form transient
+--linear-offset 0 -DZ`, one linear solve for all offsets.
 
     /usr/bin/python3 bench/trex_linear_offset.py RUN_DIR START_S END_S [--height H_M]
         [--offsets 0 25 50 ...]
@@ -52,13 +53,12 @@ def main():
     # The linear start-up at each particle (as tools/mountain_waves.py takes it), DZ lower.
     settings = argparse.Namespace(flow=20.0, height=args.height, half_width=10000.0, crest=CREST, period=PERIOD,
                                   sponge_bottom=SPONGE_BOTTOM, sponge_rate=0.005, window=WINDOW, bin_x=BIN_X)
-    by_time = {time: (dx, z) for time, dx, z in samples}
+    samples.sort(key=lambda sample: sample[0])
+    times = [time for time, _, _ in samples]
     w_linear = {dz: np.zeros_like(w_sum) for dz in args.offsets}
-    for time, interpolate, _, _ in transient_fields(settings, by_time):
-        dx, z = by_time[time]
+    for (_, dx, z), (_, interpolate, _, _) in zip(samples, transient_fields(settings, times)):
         for dz in args.offsets:
             w_linear[dz] += np.histogram2d(dx, z, bins=[ex, ez], weights=interpolate(dx, z - dz))[0]
-    times = list(by_time)
     print(f"# {args.run}, {len(times)} snapshots {min(times):.0f}-{max(times):.0f} s, h_m {args.height:g} m")
     print("offset_m,correlation,relative_rms_error,peak_ratio")
     for dz in args.offsets:
