@@ -13,15 +13,13 @@ figures as `tools/mountain_waves.py SNAPSHOTS --form transient
 --height is the run's h_m (the linear solution scales with it).
 """
 import argparse
-import glob
 import os
 import sys
 
-import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools"))
-from mountain_waves import pattern_metrics, read_snapshot, transient_fields, wrap  # noqa: E402
+from mountain_waves import bin_mean, pattern_metrics, snapshots_between, transient_fields, window_samples  # noqa: E402
 
 CREST, PERIOD, SPONGE_BOTTOM, WINDOW, BIN_X, BIN_Z = 200000.0, 400000.0, 19000.0, 40000.0, 2000.0, 500.0
 
@@ -36,33 +34,26 @@ def main():
                    help="how much lower the linear field is evaluated, m")
     args = p.parse_args()
     ex, ez = np.arange(-WINDOW, WINDOW + 1e-9, BIN_X), np.arange(0.0, SPONGE_BOTTOM + 1e-9, BIN_Z)
-    w_sum, counts, samples = np.zeros((len(ex) - 1, len(ez) - 1)), np.zeros((len(ex) - 1, len(ez) - 1)), []
-    for path in sorted(glob.glob(os.path.join(args.run, "trex_baseline_0*.h5"))):
-        if not args.start - 10 <= float(h5py.File(path, "r").attrs["time"]) <= args.end + 10:
-            continue
-        x, v, _, time = read_snapshot(path)
-        dx, z = wrap(x[:, 0] - CREST, PERIOD), x[:, 1]
-        inside = (np.abs(dx) <= WINDOW) & (z <= SPONGE_BOTTOM)
-        samples.append((time, dx[inside], z[inside]))
-        w_sum += np.histogram2d(dx, z, bins=[ex, ez], weights=v[:, 1])[0]
-        counts += np.histogram2d(dx, z, bins=[ex, ez])[0]
-    if not samples:
+    paths = snapshots_between(args.run, args.start, args.end, slack=10.0)
+    if not paths:
         sys.exit(f"trex_linear_offset.py: no snapshots of {args.run} between {args.start} and {args.end} s")
-    good = counts > 0
-    w_model = w_sum[good] / counts[good]
+    samples, w_values = window_samples(paths, CREST, PERIOD, WINDOW, SPONGE_BOTTOM)
+    binned = bin_mean(samples, w_values, ex, ez)
+    good = np.isfinite(binned)
+    w_model = binned[good]
     # The linear start-up at each particle (as tools/mountain_waves.py takes it), DZ lower.
     settings = argparse.Namespace(flow=20.0, height=args.height, half_width=10000.0, crest=CREST, period=PERIOD,
                                   sponge_bottom=SPONGE_BOTTOM, sponge_rate=0.005, window=WINDOW, bin_x=BIN_X)
     samples.sort(key=lambda sample: sample[0])
     times = [time for time, _, _ in samples]
-    w_linear = {dz: np.zeros_like(w_sum) for dz in args.offsets}
+    w_linear = {dz: [] for dz in args.offsets}
     for (_, dx, z), (_, interpolate, _, _) in zip(samples, transient_fields(settings, times)):
         for dz in args.offsets:
-            w_linear[dz] += np.histogram2d(dx, z, bins=[ex, ez], weights=interpolate(dx, z - dz))[0]
+            w_linear[dz].append(interpolate(dx, z - dz))
     print(f"# {args.run}, {len(times)} snapshots {min(times):.0f}-{max(times):.0f} s, h_m {args.height:g} m")
     print("offset_m,correlation,relative_rms_error,peak_ratio")
     for dz in args.offsets:
-        correlation, error, peak = pattern_metrics(w_model, w_linear[dz][good] / counts[good])
+        correlation, error, peak = pattern_metrics(w_model, bin_mean(samples, w_linear[dz], ex, ez)[good])
         print(f"{dz:g},{correlation:.4f},{error:.4f},{peak:.3f}")
 
 

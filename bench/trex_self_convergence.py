@@ -22,16 +22,14 @@ The bins are 1 km deep by default so that the 1000 m run has particles in
 each of them.
 """
 import argparse
-import glob
 import math
 import os
 import sys
 
-import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools"))
-from mountain_waves import bin_mean, read_snapshot, transient_w_at, wrap  # noqa: E402
+from mountain_waves import bin_mean, snapshots_between, transient_w_at, window_samples  # noqa: E402
 
 CREST, PERIOD, SPONGE_BOTTOM, WINDOW = 200000.0, 400000.0, 19000.0, 40000.0
 
@@ -43,17 +41,10 @@ def binned_residual(run, start, end, ex, ez, settings):
     residuals of the even- and odd-numbered particles, each bin's mean over
     half its particles (the signal cancels in the residual, so what is left
     is what the particles' scatter puts into a full bin's mean)."""
-    samples, w_values = [], []
-    for path in sorted(glob.glob(os.path.join(run, "*_0*.h5"))):
-        if not start - 15 <= float(h5py.File(path, "r").attrs["time"]) <= end + 15:
-            continue
-        x, v, _, time = read_snapshot(path)
-        dx, z = wrap(x[:, 0] - CREST, PERIOD), x[:, 1]
-        inside = (np.abs(dx) <= WINDOW) & (z <= SPONGE_BOTTOM)
-        samples.append((time, dx[inside], z[inside]))
-        w_values.append(v[inside, 1])
-    if not samples:
+    paths = snapshots_between(run, start, end)
+    if not paths:
         sys.exit(f"trex_self_convergence.py: {run}: no snapshots in {start}-{end} s")
+    samples, w_values = window_samples(paths, CREST, PERIOD, WINDOW, SPONGE_BOTTOM)
     linear_values = transient_w_at(settings, samples)[0]
     differences = [w - linear for w, linear in zip(w_values, linear_values)]
     residual = bin_mean(samples, differences, ex, ez)

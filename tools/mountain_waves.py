@@ -99,17 +99,12 @@ def wrap(dx, period):
 def transient_w(args, cx, cz, times):
     """Linear w on the bin centres and M(z)/M_L, averaged over the snapshot
     times, from the initial-value problem (impulsive start at t = 0)."""
-    from linear_transient import Transient
-    model = Transient(flow=args.flow, height=args.height, half_width=args.half_width, crest=args.crest,
-                      period=args.period, sponge_bottom=args.sponge_bottom, sponge_rate=args.sponge_rate)
-    w = np.zeros((len(cx), len(cz)))
-    flux = np.zeros_like(model.z)
-    for t in sorted(times):
-        model.advance(t, 5.0)
-        field = model.w_field(cx + args.crest)
-        w += np.array([np.interp(cz, model.z, column) for column in field.T])
-        flux += model.flux() / model.drag
-    return w / len(times), (model.z, flux / len(times))
+    px, pz = (grid.ravel() for grid in np.meshgrid(cx, cz, indexing="ij"))
+    w, flux = 0.0, 0.0
+    for _, interpolate, levels, profile in transient_fields(args, times):
+        w = w + interpolate(px, pz).reshape(len(cx), len(cz))
+        flux = flux + profile
+    return w / len(times), (levels, flux / len(times))
 
 
 def transient_fields(args, times):
@@ -140,6 +135,36 @@ def transient_w_at(args, samples):
         values[index] = interpolate(samples[index][1], samples[index][2])
         flux = flux + profile
     return values, (levels, flux / len(samples))
+
+
+def linear_w_at(args, linear, samples):
+    """Linear w of --form at the particles of each snapshot (samples as in
+    transient_w_at): one array per snapshot, and the start-up's M(z)/M_L
+    averaged over the times (None for the steady forms)."""
+    if args.form == "transient":
+        return transient_w_at(args, samples)
+    return [linear.vertical_velocity(dx, z) for _, dx, z in samples], None
+
+
+def window_samples(paths, crest, period, window, sponge_bottom):
+    """The gas of each snapshot within |x - crest| <= window and below the
+    sponge: (time, x - crest, z) per snapshot, and w per snapshot."""
+    samples, w_values = [], []
+    for path in paths:
+        x, v, _, time = read_snapshot(path)
+        dx, z = wrap(x[:, 0] - crest, period), x[:, 1]
+        inside = (np.abs(dx) <= window) & (z <= sponge_bottom)
+        samples.append((time, dx[inside], z[inside]))
+        w_values.append(v[inside, 1])
+    return samples, w_values
+
+
+def snapshots_between(run, start, end, slack=15.0):
+    """The run folder's snapshots with start - slack <= time <= end + slack, s."""
+    import glob
+    import h5py
+    return [path for path in sorted(glob.glob(f"{run}/*_0*.h5"))
+            if start - slack <= float(h5py.File(path, "r").attrs["time"]) <= end + slack]
 
 
 def bin_mean(samples, values, ex, ez):
@@ -299,8 +324,7 @@ def main():
     ratio = flux / linear.drag
     if args.exact_linear:
         # Linear theory's own w at the particles in place of the model's.
-        model_w = transient_w_at(args, samples)[0] if args.form == "transient" else \
-            [linear.vertical_velocity(dx, z) for _, dx, z in samples]
+        model_w = linear_w_at(args, linear, samples)[0]
     # w against linear theory, averaged over the snapshots.
     w_model = bin_mean(samples, model_w, ex, ez)
     lx, lz = cx + args.linear_offset[0], cz + args.linear_offset[1]
@@ -308,10 +332,7 @@ def main():
     if args.sample == "particles":
         # The linear w where each particle is, binned as the model's w is.
         shifted = [(time, dx + args.linear_offset[0], z + args.linear_offset[1]) for time, dx, z in samples]
-        if args.form == "transient":
-            values, linear_flux = transient_w_at(args, shifted)
-        else:
-            values = [linear.vertical_velocity(dx, z) for _, dx, z in shifted]
+        values, linear_flux = linear_w_at(args, linear, shifted)
         w_lin = bin_mean(samples, values, ex, ez)
     elif args.form == "transient":
         w_lin, linear_flux = transient_w(args, lx, lz, times)
