@@ -1,6 +1,6 @@
 // The 3D steppers, one translation unit per dimension so the two compile
 // in parallel.
-#include "revsph/simulation.hpp"
+#include "make_simulation.hpp"
 
 namespace revsph {
 

@@ -2,7 +2,7 @@
 // own entropy constant gives the isothermal profile and its buoyancy
 // frequency N = g / sqrt(cp T0).
 #include "helpers.hpp"
-#include "revsph/conveyor.hpp"
+#include "revsph/atmosphere/conveyor.hpp"
 
 #include <algorithm>
 #include <cmath>

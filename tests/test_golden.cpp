@@ -80,7 +80,7 @@ std::string hex_hash(std::uint64_t hash) {
 }
 
 // One line of the golden file: name width position_exponent momentum_exponent dt state_hash.
-std::string golden_line(const std::string& name, const Engine& engine) {
+std::string golden_line(const std::string& name, Engine& engine) {
   const EngineInfo& info = engine.info();
   std::ostringstream line;
   line << name << ' ' << width_name(info.lattice.width) << ' ' << info.lattice.quanta.position_exponent << ' '

@@ -90,7 +90,8 @@ public:
   virtual void advance(long long steps, const ProgressCallback& progress = {}) = 0;
   // Negates every momentum; runs the energy check first (and may throw).
   virtual void flip_momenta() = 0;
-  virtual std::uint64_t state_hash() const = 0;
+  // Non-const: the id order is built in a buffer of the state (lattice_state.hpp).
+  virtual std::uint64_t state_hash() = 0;
   virtual std::vector<std::string> total_momentum() const = 0; // per axis, exact
   virtual EnergyReport energy() = 0;
   virtual double max_speed() const = 0; // m/s, fluid particles
@@ -110,7 +111,7 @@ public:
   // Bounding box of the fluid particles, m, in box coordinates.
   virtual std::pair<Vector3, Vector3> fluid_bounds() const = 0;
   virtual void save_reference() = 0;
-  virtual CompareReport compare_to_reference() const = 0;
+  virtual CompareReport compare_to_reference() = 0;
   virtual const EngineInfo& info() const = 0;
   virtual long long steps_done() const = 0;
   virtual double time() const = 0; // s, signed: reversed steps count back

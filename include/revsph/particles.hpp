@@ -58,13 +58,15 @@ struct ParticleSet {
   std::array<std::vector<Number>, Dim> position; // lattice units
   std::array<std::vector<Number>, Dim> momentum; // lattice units; zero for walls
   ParticleValues mass;                           // kg (per metre of depth in 2D)
-  ParticleValues constant;                       // rho0_a (liquid) or K_a (gas)
+  // The equation of state's per-particle constant: a liquid's reference
+  // density rho0_a (kg/m^3), a gas's entropy constant K_a = P / rho^gamma.
+  ParticleValues eos_constant;
   std::vector<Kind> kind;
   std::vector<std::uint32_t> id;                 // stable identity across reordering (slots are 32-bit too)
 
   std::size_t size() const { return kind.size(); }
 
-  // The per-particle arrays except mass and constant, which are assigned whole.
+  // The per-particle arrays except mass and eos_constant, which are assigned whole.
   void resize(std::size_t count) {
     for (int axis = 0; axis < Dim; ++axis) {
       position[axis].resize(count);
@@ -83,7 +85,7 @@ struct ParticleSet {
       reorder(momentum[axis], order, scratch);
     }
     if (!mass.uniform()) reorder(mass.values, order, scratch);
-    if (!constant.uniform()) reorder(constant.values, order, scratch);
+    if (!eos_constant.uniform()) reorder(eos_constant.values, order, scratch);
     reorder(kind, order, scratch);
     reorder(id, order, scratch);
   }

@@ -6,8 +6,8 @@
 #include "revsph/integrator.hpp"
 #include "revsph/kernels.hpp"
 #include "revsph/lattice.hpp"
-#include "revsph/terrain.hpp"
-#include "revsph/wave_mode.hpp"
+#include "revsph/atmosphere/terrain.hpp"
+#include "revsph/atmosphere/wave_mode.hpp"
 
 #include <array>
 #include <stdexcept>

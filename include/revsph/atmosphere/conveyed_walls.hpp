@@ -1,0 +1,87 @@
+// Wall particles under the terrain, conveyed at the flow speed U along
+// h(x): each is placed by a formula of the step index alone, so a reversed
+// run retraces the walls exactly, and takes the mass and K the t = 0 wall
+// had at the place it has reached (conveyor.hpp).
+#pragma once
+
+#include "revsph/atmosphere/conveyor.hpp"
+#include "revsph/lattice_state.hpp"
+#include "revsph/scene.hpp"
+#include "revsph/setup.hpp"
+
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
+namespace revsph {
+
+template <int Dim, class Number>
+class ConveyedWalls {
+  using Traits = NumberTraits<Number>;
+  using State = LatticeState<Dim, Number>;
+
+public:
+  ConveyedWalls() = default;
+  // Records, by id, the conveyed walls' x at t = 0 and depth below h(x).
+  ConveyedWalls(const Scene& scene, const InitialParticles& initial)
+      : terrain_(scene.terrain), period_(scene.size[0]), conveyed_(initial.conveyed) {
+    const std::size_t count = conveyed_.size(); // one per particle (the masses may have left `initial`)
+    x_.assign(count, 0.0);
+    depth_.assign(count, 0.0);
+    for (std::size_t i = 0; i < count; ++i) {
+      if (!conveyed_[i]) continue;
+      x_[i] = initial.position[0][i];
+      depth_[i] = initial.position[Dim - 1][i] - terrain_.elevation(initial.position[0][i]);
+    }
+  }
+
+  bool conveyed(std::size_t id) const { return !conveyed_.empty() && conveyed_[id]; }
+
+  // The t = 0 mass and K of every conveyed wall, by place, from the state
+  // (after the equation-of-state constants are set).
+  void calibrate(const State& state, double spacing) {
+    std::vector<WallConveyor::Site> sites;
+    const auto& particles = state.particles;
+    for (std::size_t slot = 0; slot < state.size(); ++slot) {
+      const std::size_t id = particles.id[slot];
+      if (particles.kind[slot] != Kind::wall || !conveyed_[id]) continue;
+      sites.push_back({id, x_[id], depth_[id], particles.mass[slot], particles.eos_constant[slot]});
+    }
+    conveyor_ = WallConveyor(sites, state.size(), spacing, period_);
+  }
+
+  // The walls where they stand after `signed_step` steps at U (m/s).
+  void place(State& state, double flow_velocity, long long signed_step, double dt) const {
+    const double shift = flow_velocity * static_cast<double>(signed_step) * dt;
+    auto& particles = state.particles;
+    const std::size_t count = state.size();
+    const auto calibration_shift = conveyor_.empty() ? WallConveyor::Shift{} : conveyor_.shift_of(shift);
+#pragma omp parallel for schedule(static)
+    for (std::size_t a = 0; a < count; ++a) {
+      const auto id = static_cast<std::size_t>(particles.id[a]);
+      if (particles.kind[a] != Kind::wall || !conveyed_[id]) continue;
+      double x = std::fmod(x_[id] + shift, period_);
+      if (x < 0) x += period_;
+      const double z = terrain_.elevation(x) + depth_[id];
+      Number qx{}, qz{};
+      Traits::from_real((x - state.box_lower[0]) / state.position_quantum, qx);
+      Traits::from_real((z - state.box_lower[Dim - 1]) / state.position_quantum, qz);
+      if (qx >= state.geometry.extent[0]) qx -= state.geometry.extent[0];
+      particles.position[0][a] = qx;
+      particles.position[Dim - 1][a] = qz;
+      if (conveyor_.empty()) continue;
+      const auto values = conveyor_.at(id, calibration_shift);
+      if (!particles.mass.uniform()) particles.mass.values[a] = values.mass;
+      if (!particles.eos_constant.uniform()) particles.eos_constant.values[a] = values.constant;
+    }
+  }
+
+private:
+  Terrain terrain_;
+  double period_ = 0; // m, the channel length
+  std::vector<bool> conveyed_;     // by id
+  std::vector<double> x_, depth_;  // by id, m
+  WallConveyor conveyor_;
+};
+
+} // namespace revsph

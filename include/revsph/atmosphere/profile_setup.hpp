@@ -1,0 +1,80 @@
+// The atmosphere's setup before t = 0: gas masses matched to the profile's
+// density, and the impulsive start of the background flow.
+#pragma once
+
+#include "revsph/forces.hpp"
+#include "revsph/lattice_state.hpp"
+#include "revsph/scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace revsph {
+
+// With rho_a = rho(z_a) and K_a from the profile, P_a is the background
+// B(z_a): the pair force carries (1 - beta) B, worth (1 - beta) g, and the
+// lift beta B/(H rho) is beta g, so the start is balanced (exactly at
+// beta = 1; else up to the lattice's zeroth-moment error of (1 - beta) B,
+// which the relaxation takes). Each sweep divides a gas mass by its density
+// error (a Richardson step for rho = W m) and the walls' masses by the gas's
+// mean error, so the gas beside the walls keeps a smooth density. Returns
+// the line `info` prints.
+template <int Dim, class Number>
+std::string match_profile_density(LatticeState<Dim, Number>& state, const Forces<Dim, Number>& forces,
+                                  const Scene& scene, long long sweeps) {
+  auto& particles = state.particles;
+  const std::size_t count = state.size();
+  std::vector<double> mass(count);
+  for (std::size_t a = 0; a < count; ++a) mass[a] = particles.mass[a];
+  double first = 0, last = 0;
+  for (long long sweep = 0;; ++sweep) {
+    double worst = 0, sum = 0, gas = 0;
+    for (std::size_t a = 0; a < count; ++a) {
+      if (particles.kind[a] != Kind::fluid) continue;
+      const double rho = state.density_of(a);
+      const double ratio = rho / scene.atmosphere_density(state.real_coordinate(a, Dim - 1));
+      worst = std::max(worst, std::fabs(ratio - 1.0));
+      sum += ratio;
+      gas += 1;
+      mass[a] /= ratio;
+    }
+    const double mean_ratio = gas > 0 ? sum / gas : 1.0;
+    for (std::size_t a = 0; a < count; ++a) {
+      if (particles.kind[a] != Kind::fluid) mass[a] /= mean_ratio;
+    }
+    if (sweep == 0) first = worst;
+    last = worst;
+    if (sweep == sweeps) break;
+    particles.mass.assign(mass);
+    forces.density(state);
+  }
+  std::ostringstream text;
+  text << "density matching: " << sweeps << " sweeps of the masses, max |rho/rho(z) - 1| from " << first << " to " << last;
+  return text.str();
+}
+
+// Impulsive start at t = 0: every gas particle gains m U along x. Returns
+// the line `info` prints.
+template <int Dim, class Number>
+std::string start_flow(LatticeState<Dim, Number>& state, const Scene& scene) {
+  using Traits = NumberTraits<Number>;
+  auto& particles = state.particles;
+  for (std::size_t a = 0; a < state.size(); ++a) {
+    if (particles.kind[a] != Kind::fluid) continue;
+    Number& p = particles.momentum[0][a];
+    if (!Traits::from_real(Traits::to_double(p) + particles.mass[a] * scene.flow_velocity / state.momentum_quantum, p)) {
+      throw InputError(scene.source_path + ": flow.velocity: the flow's momentum does not fit the lattice");
+    }
+  }
+  std::ostringstream text;
+  text << "flow: U = " << scene.flow_velocity << " m/s along x from t = 0 (impulsive)"
+       << (scene.terrain.enabled ? "; wall particles under the terrain conveyed with it, each with the mass and K the wall "
+                                   "had at its present place at t = 0"
+                                 : "");
+  return text.str();
+}
+
+} // namespace revsph

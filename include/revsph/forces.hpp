@@ -1,0 +1,155 @@
+// K(q): the impulses of one kick as a function of the positions alone.
+// Summation density, pressure, the pair impulses (each rounded once and
+// added to one particle and subtracted from the other in integers), gravity
+// and the well-balancing lift.
+#pragma once
+
+#include "revsph/eos.hpp"
+#include "revsph/failure.hpp"
+#include "revsph/kernels.hpp"
+#include "revsph/lattice_state.hpp"
+#include "revsph/neighbour_loop.hpp"
+#include "revsph/scene.hpp"
+#include "revsph/terms/background_pressure.hpp"
+#include "revsph/terms/density.hpp"
+#include "revsph/terms/pressure.hpp"
+
+#include <cmath>
+#include <memory>
+#include <type_traits>
+#include <utility>
+
+namespace revsph {
+
+// Calls body(kernel) with the kernel of the given type and support radius (m).
+template <int Dim, class Body>
+void with_kernel(KernelType type, double support, Body&& body) {
+  if (type == KernelType::wendland_c2) body(WendlandC2<Dim>(support));
+  else body(CubicSpline<Dim>(support));
+}
+
+template <int Dim, class Number>
+class Forces {
+  using Traits = NumberTraits<Number>;
+  using State = LatticeState<Dim, Number>;
+
+public:
+  Eos eos;
+  KernelType kernel = KernelType::wendland_c2;
+  std::array<double, Dim> gravity{}; // m/s^2
+  BackgroundPressure background;
+  double dt = 0;             // s
+  double impulse_scale = 0;  // of the impulses evaluated last: (kick fraction of dt) dt / dp
+
+  Forces(const Scene& scene, double time_step) : eos(scene.eos), kernel(scene.kernel), dt(time_step) {
+    for (int axis = 0; axis < Dim; ++axis) gravity[axis] = scene.gravity[axis];
+    if (scene.background_pressure_fraction != 0.0) {
+      background.fraction = scene.background_pressure_fraction;
+      background.ground_pressure = scene.atmosphere_pressure(0.0);
+      background.inverse_scale_height = 1.0 / scene.scale_height();
+    }
+  }
+
+  template <class Body>
+  void with_scene_kernel(const State& state, Body&& body) const {
+    with_kernel<Dim>(kernel, state.geometry.support, std::forward<Body>(body));
+  }
+
+  // Walls push but never pull: a wall particle's liquid pressure is floored
+  // at zero (and its internal energy with it), so fluid does not stick to
+  // walls. Still a function of positions only.
+  double pressure_of(const State& state, std::size_t a, double rho) const {
+    const double pressure = eos.pressure(rho, state.particles.eos_constant[a]);
+    const bool floored = state.particles.kind[a] == Kind::wall && eos.type == EosType::liquid && pressure < 0;
+    return floored ? 0.0 : pressure;
+  }
+  // The pressure the pair force uses: minus the well-balancing background.
+  double pair_pressure_of(const State& state, std::size_t a, double rho) const {
+    const double pressure = pressure_of(state, a, rho);
+    return background.active() ? pressure - background.subtracted(state.real_coordinate(a, Dim - 1)) : pressure;
+  }
+
+  // Sort (unless `sorted`: the particles were sorted at these positions),
+  // density, pressure and impulses at the current q, for a kick of `kick` dt.
+  void evaluate(State& state, double kick, bool sorted, FailureSlot& failure, long long step) {
+    impulse_scale = kick * dt / state.momentum_quantum;
+    if (!sorted) state.sort_by_cell();
+    density(state);
+    pressure(state, failure, step);
+    impulses(state, failure, step);
+    state.impulses_valid = true;
+  }
+
+  // The summation density's integer counts (the continuity density is state).
+  void density(State& state) const {
+    if (state.continuity) return;
+    const std::size_t count = state.size();
+    const double inverse_quantum = 1.0 / state.density_quantum;
+    with_scene_kernel(state, [&](const auto& kernel_function) {
+      DensitySummation<std::decay_t<decltype(kernel_function)>> term{kernel_function, state.particles.mass.view(),
+                                                                    inverse_quantum, state.density_count.data()};
+#pragma omp parallel for schedule(static)
+      for (std::size_t a = 0; a < count; ++a) term.self(static_cast<std::uint32_t>(a));
+      for_each_pair(state.particles, state.grid, state.geometry, term);
+    });
+  }
+
+  // The impulse on fluid slot a along `axis` from the last evaluation.
+  const Number& impulse_on(std::size_t a, int axis) const { return impulse_[axis][a]; }
+
+private:
+  double* pressure_factor_ = nullptr;  // P / rho^2, in the state's pressure storage
+  std::array<Number*, Dim> impulse_{}; // in the state's impulse storage
+
+  void pressure(State& state, FailureSlot& failure, long long step) {
+    const std::size_t count = state.size();
+    pressure_factor_ = begin_lifetimes<double>(state.pressure_storage.get(), count);
+#pragma omp parallel for schedule(static)
+    for (std::size_t a = 0; a < count; ++a) {
+      const double rho = state.density_of(a);
+      const double pressure = pair_pressure_of(state, a, rho);
+      pressure_factor_[a] = pressure / (rho * rho);
+      if (!std::isfinite(pressure_factor_[a]) || !(rho > 0)) {
+        failure.record(state.particles.id[a], "non-finite pressure (density not positive?)");
+      }
+    }
+    failure.raise_if_failed(step);
+  }
+
+  void impulses(State& state, FailureSlot& failure, long long step) {
+    const std::size_t count = state.size();
+    Number* first = reinterpret_cast<Number*>(state.impulse_storage.get());
+    std::uninitialized_fill_n(first, Dim * count, Number(0));
+    for (int axis = 0; axis < Dim; ++axis) impulse_[axis] = std::launder(first) + axis * count;
+    auto& particles = state.particles;
+    with_scene_kernel(state, [&](const auto& kernel_function) {
+      using Kernel = std::decay_t<decltype(kernel_function)>;
+      PressureImpulse<Kernel, Number, Dim> term{kernel_function, particles.mass.view(), pressure_factor_,
+                                                particles.kind.data(), particles.id.data(), impulse_scale,
+                                                impulse_, failure};
+      for_each_pair(particles, state.grid, state.geometry, term);
+    });
+    // Gravity: a constant impulse per particle, m g dt/2 rounded once (with
+    // the well-balancing lift, a function of this particle's z and rho).
+#pragma omp parallel for schedule(static)
+    for (std::size_t a = 0; a < count; ++a) {
+      if (particles.kind[a] != Kind::fluid) continue;
+      for (int axis = 0; axis < Dim; ++axis) {
+        double acceleration = gravity[axis];
+        if (axis == Dim - 1 && background.active()) {
+          const double rho = state.density_of(a);
+          acceleration += background.lift(state.real_coordinate(a, axis), rho);
+        }
+        if (acceleration == 0.0) continue;
+        Number impulse{};
+        if (!Traits::from_real(particles.mass[a] * acceleration * impulse_scale, impulse) ||
+            !Traits::add(impulse_[axis][a], impulse, impulse_[axis][a])) {
+          failure.record(particles.id[a], "lattice overflow in the impulse");
+        }
+      }
+    }
+    failure.raise_if_failed(step);
+  }
+};
+
+} // namespace revsph

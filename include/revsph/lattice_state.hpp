@@ -1,0 +1,110 @@
+// The lattice state of a run: particles, geometry, cell grid, quanta and the
+// two shared per-particle buffers, with the sort that keeps particles in
+// cell order. Everything the step changes lives here; the physics that reads
+// it lives in forces.hpp, the step in simulation.hpp.
+#pragma once
+
+#include "revsph/cells.hpp"
+#include "revsph/lattice.hpp"
+#include "revsph/neighbour_loop.hpp"
+#include "revsph/particles.hpp"
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <omp.h>
+#include <span>
+#include <type_traits>
+#include <vector>
+
+namespace revsph {
+
+template <int Dim, class Number>
+struct LatticeState {
+  using Traits = NumberTraits<Number>;
+
+  double position_quantum = 1; // m per state unit
+  double momentum_quantum = 1; // kg m/s per state unit
+  double density_quantum = 0;  // kg/m^3 per density count
+  std::array<double, Dim> box_lower{}; // m: the lattice's origin
+  // The wall band, state units: on a walled axis the centres of the
+  // innermost wall layers; a fluid particle past them has entered the wall.
+  std::array<Number, Dim> wall_inner_lower{};
+  std::array<Number, Dim> wall_inner_upper{};
+
+  Geometry<Dim, Number> geometry;
+  CellGrid<Dim> grid;
+  ParticleSet<Dim, Number> particles;
+  // Summation: recomputed at every force evaluation. Continuity: the state
+  // (set once to the summation density at t = 0, then advanced).
+  std::vector<std::int64_t> density_count;
+  bool continuity = false;
+
+  // Two per-particle buffers shared by phases that never overlap. The
+  // pressure factors live only from the pressure to the impulses of one
+  // force evaluation; the rest of the time their storage holds the sort's
+  // cell index and order, or the id -> slot table. The impulses live from
+  // their evaluation to the next sort, which reorders through their storage
+  // and so leaves them invalid: every sort is followed by a force evaluation.
+  std::unique_ptr<std::byte[]> pressure_storage; // 8 bytes a particle
+  std::unique_ptr<std::byte[]> impulse_storage;  // Dim numbers a particle
+  bool impulses_valid = false;
+
+  std::size_t size() const { return particles.size(); }
+
+  void allocate_buffers() {
+    const std::size_t count = size();
+    density_count.resize(count);
+    // The sort's cell index and order (2 x 4 bytes) fit the pressure factor's
+    // 8; its reorder buffer (the widest array: a Number or 8 bytes) the impulses.
+    static_assert(Dim * sizeof(Number) >= 8);
+    static_assert(std::is_trivially_destructible_v<Number>); // storage reused without destructors
+    pressure_storage = std::make_unique_for_overwrite<std::byte[]>(count * sizeof(double));
+    impulse_storage = std::make_unique_for_overwrite<std::byte[]>(count * Dim * sizeof(Number));
+  }
+
+  // m, in box coordinates.
+  double real_coordinate(std::size_t a, int axis) const {
+    return Traits::to_double(particles.position[axis][a]) * position_quantum + box_lower[axis];
+  }
+  // Particle (slot) a's density, kg/m^3, from its integer count.
+  double density_of(std::size_t a) const { return static_cast<double>(density_count[a]) * density_quantum; }
+
+  // Stable counting sort of the particles by cell; every per-particle array
+  // moves with them (the continuity density included).
+  void sort_by_cell() {
+    const std::size_t count = size();
+    impulses_valid = false; // the impulses' storage is the reorder buffer
+    std::int32_t* cell_of_slot = begin_lifetimes<std::int32_t>(pressure_storage.get(), count);
+    std::uint32_t* order = begin_lifetimes<std::uint32_t>(pressure_storage.get() + count * sizeof(std::int32_t), count);
+#pragma omp parallel for schedule(static)
+    for (std::size_t slot = 0; slot < count; ++slot) {
+      std::array<Number, Dim> q;
+      for (int axis = 0; axis < Dim; ++axis) q[axis] = particles.position[axis][slot];
+      cell_of_slot[slot] = static_cast<std::int32_t>(grid.cell_of(q));
+    }
+    std::fill(grid.start.begin(), grid.start.end(), 0u);
+    for (std::size_t slot = 0; slot < count; ++slot) grid.start[cell_of_slot[slot] + 1]++;
+    for (std::size_t cell = 0; cell + 1 < grid.start.size(); ++cell) grid.start[cell + 1] += grid.start[cell];
+    // Each cell's start is its fill pointer; afterwards it points at the next
+    // cell's start, so the starts move up by one cell.
+    for (std::size_t slot = 0; slot < count; ++slot) order[grid.start[cell_of_slot[slot]]++] = static_cast<std::uint32_t>(slot);
+    for (std::size_t cell = grid.start.size() - 2; cell > 0; --cell) grid.start[cell] = grid.start[cell - 1];
+    grid.start[0] = 0;
+    particles.permute(order, impulse_storage.get());
+    if (continuity) ParticleSet<Dim, Number>::reorder(density_count, order, impulse_storage.get());
+    grid.plan_slabs(omp_get_max_threads());
+  }
+
+  // The slot of every id, written into the pressure factors' storage: valid
+  // until the next force evaluation, which overwrites it.
+  std::span<const std::uint32_t> slots_by_id() {
+    const std::size_t count = size();
+    std::uint32_t* slot = begin_lifetimes<std::uint32_t>(pressure_storage.get(), count);
+    for (std::size_t a = 0; a < count; ++a) slot[particles.id[a]] = static_cast<std::uint32_t>(a);
+    return {slot, count};
+  }
+};
+
+} // namespace revsph
