@@ -322,6 +322,28 @@ TEST_CASE_TEMPLATE("the squeezed momentum is within one lattice unit of p n / d"
   }
 }
 
+TEST_CASE("with well-mixed buffer digits the squeeze is biased by -(1 - n/d)/2 lattice units on average") {
+  // p' = floor(p n / d + s / d) with the dither s / d spread over [0, n/d)
+  // instead of [0, 1): the mean error is -(1 - n/d)/2. Standard error of
+  // the mean here about 0.3 / sqrt(10^5) = 0.001; tolerance 0.005.
+  for (double rate_dt : {0.5, 0.1, 4.0e-3}) {
+    const std::uint64_t n = keep_factor_numerator(rate_dt), d = keep_factor_denominator;
+    std::mt19937_64 random(41);
+    InformationBuffer buffer(random_uint128(random));
+    double sum = 0;
+    const int samples = 100000;
+    for (int i = 0; i < samples; ++i) {
+      const std::int64_t start = static_cast<std::int64_t>(random() >> 20) - (std::int64_t(1) << 43);
+      std::int64_t p = start;
+      REQUIRE(squeeze(p, buffer, n, d));
+      const int128 error_times_d = int128(p) * int128(d) - int128(start) * int128(n); // exact, in (-d, n)
+      sum += static_cast<double>(error_times_d) / static_cast<double>(d);
+    }
+    const double expected = -(1.0 - static_cast<double>(n) / static_cast<double>(d)) / 2.0;
+    CHECK(std::fabs(sum / samples - expected) < 0.005);
+  }
+}
+
 TEST_CASE("control: an inverse with truncating division does not restore a negative p") {
   // The same inverse as unsqueeze but with C++ truncating / and %, as a
   // careless implementation would write it. It agrees with the floor
