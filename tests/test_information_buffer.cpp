@@ -153,6 +153,21 @@ TEST_CASE("floor_divmod rounds the quotient down and keeps the remainder in [0, 
     }
   }
   CHECK(truncation_differs > 10000);
+  CHECK_THROWS_AS(floor_divmod(int128(5), 0), std::invalid_argument);
+  CHECK_THROWS_AS(floor_divmod(big_integer(5), 0), std::invalid_argument);
+  CHECK_THROWS_AS(floor_divmod(InformationBuffer(5), 0), std::invalid_argument);
+
+  // The buffer's division, on both storages, leaves its argument alone.
+  for (const big_integer& value : {big_integer(0), big_integer(1000001), power_of_two(128) - 1,
+                                   power_of_two(128) * 3 + 5, power_of_two(777) + 1}) {
+    const InformationBuffer buffer = InformationBuffer::from_big_integer(value);
+    for (std::uint64_t divisor : divisors) {
+      const FloorDivisionBuffer out = floor_divmod(buffer, divisor);
+      CHECK(out.quotient.to_big_integer() == value / divisor);
+      CHECK(out.remainder == static_cast<std::uint64_t>(value % divisor));
+      CHECK(buffer.to_big_integer() == value);
+    }
+  }
 }
 
 TEST_CASE("the buffer moves to cpp_int at 2^128 instead of wrapping, and back when it shrinks") {

@@ -52,9 +52,15 @@ struct FloorDivision128 {
   std::uint64_t remainder = 0; // 0 <= remainder < divisor
 };
 
+[[noreturn]] inline void throw_zero_divisor() {
+  throw std::invalid_argument("information buffer: division by zero");
+}
+
 // numerator = quotient * divisor + remainder, 0 <= remainder < divisor.
-// divisor must be positive. Never overflows: |quotient| <= |numerator|.
+// divisor must be positive (std::invalid_argument otherwise). Never
+// overflows: |quotient| <= |numerator|.
 [[gnu::always_inline]] inline FloorDivision128 floor_divmod(int128 numerator, std::uint64_t divisor) {
+  if (divisor == 0) [[unlikely]] throw_zero_divisor();
   FloorDivision128 out;
   if ((divisor & (divisor - 1)) == 0) {
     // A power of two: the arithmetic shift is the floor quotient (C++20
@@ -91,6 +97,7 @@ struct FloorDivisionBig {
 
 // The same rule for an integer of any size.
 inline FloorDivisionBig floor_divmod(const big_integer& numerator, std::uint64_t divisor) {
+  if (divisor == 0) throw_zero_divisor();
   FloorDivisionBig out;
   big_integer remainder;
   boost::multiprecision::divide_qr(numerator, big_integer(divisor), out.quotient, remainder);
@@ -280,8 +287,10 @@ public:
   }
 
   // B <- B div divisor, returns B mod divisor (floor and truncation agree
-  // for a non-negative B). divisor must be positive.
+  // for a non-negative B). divisor must be positive (std::invalid_argument
+  // otherwise).
   [[gnu::always_inline]] std::uint64_t divide_in_place(std::uint64_t divisor) {
+    if (divisor == 0) [[unlikely]] throw_zero_divisor();
     std::uint64_t remainder = 0;
     if (!overflow_value_) {
       inline_value_ = information_buffer_detail::divide(inline_value_, divisor, remainder);
@@ -416,6 +425,18 @@ private:
   uint128 inline_value_ = 0;                    // the value while it is below 2^128
   std::unique_ptr<big_integer> overflow_value_; // the value once it is >= 2^128, else null
 };
+
+struct FloorDivisionBuffer {
+  InformationBuffer quotient;
+  std::uint64_t remainder = 0; // 0 <= remainder < divisor
+};
+
+// The floor division of a buffer, leaving the buffer itself unchanged.
+inline FloorDivisionBuffer floor_divmod(const InformationBuffer& numerator, std::uint64_t divisor) {
+  FloorDivisionBuffer out{numerator, 0};
+  out.remainder = out.quotient.divide_in_place(divisor);
+  return out;
+}
 
 // ---------------------------------------------------------------------------
 // The squeeze and its inverse.
