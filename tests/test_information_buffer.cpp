@@ -217,6 +217,10 @@ TEST_CASE("the buffer moves to cpp_int at 2^128 instead of wrapping, and back wh
   CHECK(copy.divide_in_place(2) == 1);
   CHECK(large.to_big_integer() == power_of_two(300) + 7);
   CHECK_FALSE(copy == large);
+  // A zero multiplier (not used by the squeeze) also returns to the word.
+  copy.multiply_add(0, 9);
+  CHECK(copy.is_inline());
+  CHECK(copy == InformationBuffer(9));
 }
 
 TEST_CASE_TEMPLATE("squeeze and unsqueeze follow the two-line rule exactly, on random (p, B) of every width", T,

@@ -34,6 +34,7 @@
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace revsph {
@@ -312,9 +313,7 @@ public:
       overflow_value_ = std::make_unique<big_integer>(information_buffer_detail::to_big(inline_value_));
       inline_value_ = 0;
     }
-    *overflow_value_ *= multiplier;
-    *overflow_value_ += addend;
-    normalise(); // only a zero multiplier can bring the value back below 2^128
+    multiply_add_overflow(multiplier, addend);
   }
 
   // Little-endian bytes of the value, shortest form (no bytes for zero).
@@ -406,19 +405,62 @@ public:
   }
 
 private:
+  // The overflow storage is operated on in place, limb by limb (64-bit
+  // limbs, least significant first), so that a step allocates nothing
+  // unless the value needs one more limb.
+  using Limb = std::remove_pointer_t<decltype(std::declval<big_integer&>().backend().limbs())>;
+  static_assert(sizeof(Limb) == sizeof(std::uint64_t), "information buffer: cpp_int limbs must be 64-bit");
+
   std::uint64_t divide_overflow(std::uint64_t divisor) {
-    FloorDivisionBig split = floor_divmod(*overflow_value_, divisor);
-    *overflow_value_ = std::move(split.quotient);
+    auto& backend = overflow_value_->backend();
+    Limb* limbs = backend.limbs();
+    const unsigned size = backend.size();
+    std::uint64_t remainder = 0;
+    if ((divisor & (divisor - 1)) == 0) {
+      const int shift = __builtin_ctzll(divisor);
+      if (shift == 0) return 0; // divisor 1
+      remainder = limbs[0] & (divisor - 1);
+      for (unsigned i = 0; i < size; ++i)
+        limbs[i] = limbs[i] >> shift | (i + 1 < size ? limbs[i + 1] << (64 - shift) : 0);
+    } else {
+      for (unsigned i = size; i-- > 0;) {
+        const uint128 current = static_cast<uint128>(remainder) << 64 | limbs[i]; // < divisor 2^64
+        const auto quotient = static_cast<std::uint64_t>(current / divisor);
+        remainder = static_cast<std::uint64_t>(current - static_cast<uint128>(quotient) * divisor);
+        limbs[i] = quotient;
+      }
+    }
+    backend.normalize();
     normalise();
-    return split.remainder;
+    return remainder;
   }
 
-  // Canonical form: a value below 2^128 goes back to the inline word.
+  void multiply_add_overflow(std::uint64_t multiplier, std::uint64_t addend) {
+    auto& backend = overflow_value_->backend();
+    Limb* limbs = backend.limbs();
+    const unsigned size = backend.size();
+    uint128 carry = addend;
+    for (unsigned i = 0; i < size; ++i) {
+      const uint128 term = static_cast<uint128>(limbs[i]) * multiplier + carry; // <= 2^128 - 2^64
+      limbs[i] = static_cast<std::uint64_t>(term);
+      carry = term >> 64;
+    }
+    if (carry != 0) {
+      backend.resize(size + 1, size + 1); // keeps the low limbs
+      backend.limbs()[size] = static_cast<std::uint64_t>(carry);
+    }
+    backend.normalize();
+    normalise(); // only a zero multiplier can bring the value back below 2^128
+  }
+
+  // Canonical form: a value below 2^128 (at most two limbs) goes back to
+  // the inline word.
   void normalise() {
-    if (!overflow_value_ || (*overflow_value_ >> 128) != 0) return;
-    const auto low = static_cast<std::uint64_t>(*overflow_value_ & big_integer(~std::uint64_t(0)));
-    const auto high = static_cast<std::uint64_t>(*overflow_value_ >> 64);
-    inline_value_ = static_cast<uint128>(high) << 64 | low;
+    if (!overflow_value_) return;
+    const auto& backend = overflow_value_->backend();
+    if (backend.size() > 2) return;
+    const Limb* limbs = backend.limbs();
+    inline_value_ = backend.size() == 2 ? static_cast<uint128>(limbs[1]) << 64 | limbs[0] : limbs[0];
     overflow_value_.reset();
   }
 
