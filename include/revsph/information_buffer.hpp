@@ -53,15 +53,17 @@ struct FloorDivision128 {
   std::uint64_t remainder = 0; // 0 <= remainder < divisor
 };
 
+namespace information_buffer_detail {
 [[noreturn]] inline void throw_zero_divisor() {
   throw std::invalid_argument("information buffer: division by zero");
 }
+} // namespace information_buffer_detail
 
 // numerator = quotient * divisor + remainder, 0 <= remainder < divisor.
 // divisor must be positive (std::invalid_argument otherwise). Never
 // overflows: |quotient| <= |numerator|.
 [[gnu::always_inline]] inline FloorDivision128 floor_divmod(int128 numerator, std::uint64_t divisor) {
-  if (divisor == 0) [[unlikely]] throw_zero_divisor();
+  if (divisor == 0) [[unlikely]] information_buffer_detail::throw_zero_divisor();
   FloorDivision128 out;
   if ((divisor & (divisor - 1)) == 0) {
     // A power of two: the arithmetic shift is the floor quotient (C++20
@@ -98,7 +100,7 @@ struct FloorDivisionBig {
 
 // The same rule for an integer of any size.
 inline FloorDivisionBig floor_divmod(const big_integer& numerator, std::uint64_t divisor) {
-  if (divisor == 0) throw_zero_divisor();
+  if (divisor == 0) information_buffer_detail::throw_zero_divisor();
   FloorDivisionBig out;
   big_integer remainder;
   boost::multiprecision::divide_qr(numerator, big_integer(divisor), out.quotient, remainder);
@@ -275,9 +277,8 @@ public:
   // True while the value is below 2^128 and held in the inline word.
   bool is_inline() const { return !overflow_value_; }
 
-  // Number of significant bits: 0 for zero, floor(log2 B) + 1 otherwise.
-  // This is the buffer's information content for reporting
-  // (buffer_bits_total, buffer_bits_max_particle).
+  // Number of significant bits: 0 for zero, floor(log2 B) + 1 otherwise;
+  // the size to report as buffer bits (total, largest particle).
   std::uint64_t bit_length() const {
     if (overflow_value_) return boost::multiprecision::msb(*overflow_value_) + 1;
     const auto high = static_cast<std::uint64_t>(inline_value_ >> 64);
@@ -291,7 +292,7 @@ public:
   // for a non-negative B). divisor must be positive (std::invalid_argument
   // otherwise).
   [[gnu::always_inline]] std::uint64_t divide_in_place(std::uint64_t divisor) {
-    if (divisor == 0) [[unlikely]] throw_zero_divisor();
+    if (divisor == 0) [[unlikely]] information_buffer_detail::throw_zero_divisor();
     std::uint64_t remainder = 0;
     if (!overflow_value_) {
       inline_value_ = information_buffer_detail::divide(inline_value_, divisor, remainder);
