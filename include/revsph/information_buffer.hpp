@@ -311,10 +311,16 @@ public:
         inline_value_ = sum;
         return;
       }
-      overflow_value_ = std::make_unique<big_integer>(information_buffer_detail::to_big(inline_value_));
+      // Built aside and committed only when complete: an allocation failure
+      // leaves the buffer as it was.
+      auto promoted = std::make_unique<big_integer>(information_buffer_detail::to_big(inline_value_));
+      multiply_add_limbs(*promoted, multiplier, addend);
+      overflow_value_ = std::move(promoted); // >= 2^128: canonical
       inline_value_ = 0;
+      return;
     }
-    multiply_add_overflow(multiplier, addend);
+    multiply_add_limbs(*overflow_value_, multiplier, addend);
+    normalise(); // only a zero multiplier can bring the value back below 2^128
   }
 
   // Little-endian bytes of the value, shortest form (no bytes for zero).
@@ -436,22 +442,22 @@ private:
     return remainder;
   }
 
-  void multiply_add_overflow(std::uint64_t multiplier, std::uint64_t addend) {
-    auto& backend = overflow_value_->backend();
-    Limb* limbs = backend.limbs();
+  // value <- value * multiplier + addend. The one limb the result may add
+  // is reserved before any limb changes, so an allocation failure leaves
+  // the value as it was.
+  static void multiply_add_limbs(big_integer& value, std::uint64_t multiplier, std::uint64_t addend) {
+    auto& backend = value.backend();
     const unsigned size = backend.size();
+    backend.resize(size + 1, size + 1); // keeps the low limbs; allocates only beyond the capacity
+    Limb* limbs = backend.limbs();
     uint128 carry = addend;
     for (unsigned i = 0; i < size; ++i) {
       const uint128 term = static_cast<uint128>(limbs[i]) * multiplier + carry; // <= 2^128 - 2^64
       limbs[i] = static_cast<std::uint64_t>(term);
       carry = term >> 64;
     }
-    if (carry != 0) {
-      backend.resize(size + 1, size + 1); // keeps the low limbs
-      backend.limbs()[size] = static_cast<std::uint64_t>(carry);
-    }
-    backend.normalize();
-    normalise(); // only a zero multiplier can bring the value back below 2^128
+    limbs[size] = static_cast<std::uint64_t>(carry);
+    backend.normalize(); // drops a zero top limb
   }
 
   // Canonical form: a value below 2^128 (at most two limbs) goes back to
@@ -518,8 +524,13 @@ template <class Number>
   }
   // An intermediate beyond int128 (only for 128-bit lattices): redo exactly.
   big_integer wide_result;
-  affine_floor_step(to_big(value) - to_big(reference), pull, digit, push, wide_result, remainder);
-  wide_result += to_big(reference);
+  try {
+    affine_floor_step(to_big(value) - to_big(reference), pull, digit, push, wide_result, remainder);
+    wide_result += to_big(reference);
+  } catch (...) { // an allocation failure: restore B before passing it on
+    buffer.multiply_add(pull, digit);
+    throw;
+  }
   Number out{};
   if (to_int128(wide_result, result) && narrow(result, out)) {
     momentum = out;
