@@ -304,13 +304,8 @@ public:
   // B <- B * multiplier + addend. Moves to the overflow storage instead of
   // wrapping when the result reaches 2^128.
   [[gnu::always_inline]] void multiply_add(std::uint64_t multiplier, std::uint64_t addend) {
+    if (multiply_add_inline(multiplier, addend)) return;
     if (!overflow_value_) {
-      uint128 product = 0, sum = 0;
-      if (!__builtin_mul_overflow(inline_value_, static_cast<uint128>(multiplier), &product) &&
-          !__builtin_add_overflow(product, static_cast<uint128>(addend), &sum)) {
-        inline_value_ = sum;
-        return;
-      }
       // Built aside and committed only when complete: an allocation failure
       // leaves the buffer as it was.
       auto promoted = std::make_unique<big_integer>(information_buffer_detail::to_big(inline_value_));
@@ -321,6 +316,17 @@ public:
     }
     multiply_add_limbs(*overflow_value_, multiplier, addend);
     normalise(); // only a zero multiplier can bring the value back below 2^128
+  }
+
+  // The same when the value is inline and the result stays below 2^128;
+  // otherwise returns false and changes nothing. Never allocates.
+  [[gnu::always_inline]] bool multiply_add_inline(std::uint64_t multiplier, std::uint64_t addend) noexcept {
+    uint128 product = 0, sum = 0;
+    if (overflow_value_ || __builtin_mul_overflow(inline_value_, static_cast<uint128>(multiplier), &product) ||
+        __builtin_add_overflow(product, static_cast<uint128>(addend), &sum))
+      return false;
+    inline_value_ = sum;
+    return true;
   }
 
   // Little-endian bytes of the value, shortest form (no bytes for zero).
@@ -498,6 +504,29 @@ inline void check_factor(std::uint64_t numerator, std::uint64_t denominator) {
     throw std::invalid_argument("information buffer: the keep factor n/d needs 0 < n <= d");
 }
 
+// B <- B push + remainder beyond the inline word; if that throws, undoes the
+// division that produced digit (B <- B pull + digit) and rethrows.
+[[gnu::noinline]] inline void push_or_restore(InformationBuffer& buffer, std::uint64_t push, std::uint64_t remainder,
+                                              std::uint64_t pull, std::uint64_t digit) {
+  try {
+    buffer.multiply_add(push, remainder);
+  } catch (...) {
+    buffer.multiply_add(pull, digit);
+    throw;
+  }
+}
+
+// Pushes the new digit and then sets p; on an exception (allocation
+// failure in the overflow storage) restores B and passes the exception on,
+// p untouched.
+template <class Number>
+[[gnu::always_inline]] inline void commit(Number& momentum, const Number& out, InformationBuffer& buffer,
+                                          std::uint64_t push, std::uint64_t remainder, std::uint64_t pull,
+                                          std::uint64_t digit) {
+  if (!buffer.multiply_add_inline(push, remainder)) push_or_restore(buffer, push, remainder, pull, digit);
+  momentum = out;
+}
+
 // One exchange: digit s = B mod pull; B <- B div pull;
 // x = (p - r) pull + s; B <- B push + (x mod push); p <- r + x div push.
 // Forward (squeeze) is pull = n, push = d; the inverse is pull = d, push = n.
@@ -507,16 +536,15 @@ template <class Number>
                                             std::uint64_t pull, std::uint64_t push) {
   int128 value = 0;
   if (!widen(momentum, value)) return false;
-  const std::uint64_t digit = buffer.divide_in_place(pull);
+  const std::uint64_t digit = buffer.divide_in_place(pull); // allocates nothing
   int128 deviation = 0, stepped = 0, result = 0;
   std::uint64_t remainder = 0;
+  Number out{};
   if (!__builtin_sub_overflow(value, reference, &deviation) &&
       affine_floor_step(deviation, pull, digit, push, stepped, remainder) &&
       !__builtin_add_overflow(stepped, reference, &result)) {
-    Number out{};
     if (narrow(result, out)) {
-      momentum = out;
-      buffer.multiply_add(push, remainder);
+      commit(momentum, out, buffer, push, remainder, pull, digit);
       return true;
     }
     buffer.multiply_add(pull, digit); // exact undo of divide_in_place
@@ -527,14 +555,12 @@ template <class Number>
   try {
     affine_floor_step(to_big(value) - to_big(reference), pull, digit, push, wide_result, remainder);
     wide_result += to_big(reference);
-  } catch (...) { // an allocation failure: restore B before passing it on
+  } catch (...) {
     buffer.multiply_add(pull, digit);
     throw;
   }
-  Number out{};
   if (to_int128(wide_result, result) && narrow(result, out)) {
-    momentum = out;
-    buffer.multiply_add(push, remainder);
+    commit(momentum, out, buffer, push, remainder, pull, digit);
     return true;
   }
   buffer.multiply_add(pull, digit);
