@@ -535,7 +535,9 @@ TEST_CASE("10^5 squeezes grow the buffer by log2(d / n) bits each") {
       const auto bits = static_cast<double>(buffer.bit_length());
       if (step % 1000 == 0) {
         CHECK(bits <= step * per_step + log2_c + 1);
-        // Observed: within 32 + 2 bits below (the first digit pushed, log2 d).
+        // No proven lower bound from B = 0; observed: never below k L (the
+        // first digit pushed gives about log2 d bits to start from), so a
+        // 2-bit margin.
         CHECK(bits >= step * per_step - 2);
       }
       if (step == steps / 2) bits_half = buffer.bit_length();
