@@ -391,6 +391,7 @@ Scene read_scene(const toml::table& document, const std::string& source) {
     check_positive(sponge, "rate", scene.sponge.rate);
     if (scene.sponge.rate * scene.time_step() >= 1.0) sponge.fail("rate", "rate x dt must stay below 1");
     if (!scene.isothermal_atmosphere) sponge.fail("rate", "a sponge needs initial.stratification = \"isothermal\"");
+    scene.sponge.reversible = sponge.boolean("reversible", true);
   }
   sponge.reject_unknown_keys();
 

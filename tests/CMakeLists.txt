@@ -12,14 +12,15 @@ add_executable(revsph_tests
   test_stability.cpp
   test_methods.cpp
   test_golden.cpp
-  test_information_buffer.cpp)
+  test_information_buffer.cpp
+  test_dissipation.cpp)
 target_link_libraries(revsph_tests PRIVATE revsph_core doctest::doctest)
 target_compile_definitions(revsph_tests PRIVATE REVSPH_CASES_DIR="${CMAKE_SOURCE_DIR}/cases"
                                          REVSPH_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 # One ctest entry per doctest suite, so ctest's summary shows what failed and
 # the two cores run suites side by side.
-foreach(suite lattice kernels scene reversibility conservation snapshot fuzz atmosphere acoustic stability methods golden information_buffer)
+foreach(suite lattice kernels scene reversibility conservation snapshot fuzz atmosphere acoustic stability methods golden information_buffer dissipation)
   add_test(NAME ${suite} COMMAND revsph_tests --test-suite=${suite})
   # ctest -j 2 runs two suites at once: one thread each, no oversubscription.
   # The thread-count test sets 1 and 2 threads itself.

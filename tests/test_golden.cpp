@@ -30,7 +30,8 @@ struct GoldenRun {
 };
 
 // A small T-REX channel: density matching, relaxation, impulsive flow,
-// conveyed walls over the ridge, and the sponge above 19 km.
+// conveyed walls over the ridge, and the sponge above 19 km (reversible,
+// with its buffers in the hash, unless told otherwise).
 Scene trex_proxy(const std::vector<std::string>& extra = {}) {
   std::vector<std::string> overrides = {"domain.size=[60000.0,26000.0]", "terrain.crest=30000.0",
                                         "particles.spacing=1000.0",      "initial.relaxation_steps=50",
@@ -57,6 +58,7 @@ std::vector<GoldenRun> golden_runs() {
                   [] { return make_engine(case_scene("dam_break_coarse", {"time.integrator=kahan_li6"})); }, 30});
   runs.push_back({"acoustic_box", [] { return make_engine(case_scene("acoustic_box")); }, 50});
   runs.push_back({"trex_proxy", [] { return make_engine(trex_proxy()); }, 50});
+  runs.push_back({"trex_proxy_irreversible_sponge", [] { return make_engine(trex_proxy({"sponge.reversible=false"})); }, 50});
   runs.push_back({"gravity_wave_mode_proxy",
                   [] {
                     return make_engine(case_scene("gravity_wave_modes",

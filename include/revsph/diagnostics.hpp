@@ -143,9 +143,10 @@ std::pair<Vector3, Vector3> fluid_bounds_of(const LatticeState<Dim, Number>& sta
   return {lower, upper};
 }
 
-// FNV-1a over (q, p) per axis of every particle in id order (state_hash.hpp).
+// FNV-1a over (q, p) per axis of every particle in id order (state_hash.hpp),
+// open for more state to be mixed in after them.
 template <int Dim, class Number>
-std::uint64_t state_hash_of(LatticeState<Dim, Number>& state) {
+StateHash hash_positions_and_momenta(LatticeState<Dim, Number>& state) {
   using Traits = NumberTraits<Number>;
   StateHash hash;
   for (std::uint32_t a : state.slots_by_id()) {
@@ -156,7 +157,7 @@ std::uint64_t state_hash_of(LatticeState<Dim, Number>& state) {
       }
     }
   }
-  return hash.value();
+  return hash;
 }
 
 // Positions and momenta in id order: the reference a roundtrip compares with.

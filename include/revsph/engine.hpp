@@ -2,6 +2,7 @@
 // dimension and number type chosen once, here, at the top.
 #pragma once
 
+#include "revsph/information_buffer.hpp"
 #include "revsph/lattice.hpp"
 #include "revsph/scene.hpp"
 
@@ -27,7 +28,18 @@ struct CompareReport {
   std::int64_t particles_differing = 0;
   std::string max_lattice_difference = "0"; // lattice units (integer); metres for the float reference
   double max_position_difference = 0;       // m
+  std::int64_t buffers_differing = 0;       // particles whose dissipation buffers differ
   bool exact = true;
+};
+
+// What the buffered (reversible) dissipation holds: the bits it has kept,
+// summed over every buffer and the most one particle holds, and the
+// particle-steps it has damped (forward steps count up, reversed ones down).
+struct DissipationReport {
+  bool buffered = false;
+  std::uint64_t buffer_bits_total = 0;
+  std::uint64_t buffer_bits_max_particle = 0;
+  long long damped_particle_steps = 0;
 };
 
 struct EngineInfo {
@@ -70,6 +82,10 @@ struct StateRecord {
   std::array<std::vector<double>, 3> v;
   std::vector<double> density;  // kg/m^3
   std::vector<double> pressure; // Pa
+  // The reversible sponge's information buffers by id, x then z (empty
+  // without one): state, exactly like positions and momenta.
+  std::vector<InformationBuffer> sponge_buffer_x, sponge_buffer_z;
+  long long damped_particle_steps = 0;
   std::vector<double> temperature;           // K, gas scenes only (else empty)
   std::vector<double> potential_temperature; // K, gas scenes only
   std::size_t size() const { return id.size(); }
@@ -98,6 +114,7 @@ public:
   // Largest fluid speed at any drift since the engine was made (after
   // relaxation), m/s: the max_speed_run of the summaries.
   virtual double max_speed_seen() const = 0;
+  virtual DissipationReport dissipation() const = 0;
   // Projection of the vertical velocity on the scene's [wave_mode] shape,
   // m/s (NaN when the scene has none): its oscillation gives the frequency.
   virtual double wave_mode_amplitude() const = 0;

@@ -37,7 +37,12 @@ public:
 
   void advance(long long steps, const ProgressCallback& progress) override;
   void flip_momenta() override;
-  std::uint64_t state_hash() override { return state_hash_of(state_); }
+  // Positions and momenta, then the dissipation buffers (when the scene has them).
+  std::uint64_t state_hash() override {
+    StateHash hash = hash_positions_and_momenta(state_);
+    if (atmosphere_.reversible_sponge.enabled()) atmosphere_.reversible_sponge.mix_into(hash);
+    return hash.value();
+  }
   std::vector<std::string> total_momentum() const override { return total_momentum_of(state_); }
   EnergyReport energy() override {
     ensure_forces();
@@ -45,14 +50,23 @@ public:
   }
   double max_speed() const override { return max_speed_of(state_, atmosphere_.flow_velocity); }
   double max_speed_seen() const override { return max_speed_seen_; }
+  DissipationReport dissipation() const override { return atmosphere_.reversible_sponge.report(); }
   double wave_mode_amplitude() const override {
     return scene_.wave_mode.enabled ? wave_mode_amplitude_of(state_, scene_) : std::nan("");
   }
   double energy_change_max() const override { return energy_watch_.largest; }
   void check_energy() override;
   std::pair<Vector3, Vector3> fluid_bounds() const override { return fluid_bounds_of(state_); }
-  void save_reference() override { reference_.save(state_); }
-  CompareReport compare_to_reference() override { return reference_.compare(state_); }
+  void save_reference() override {
+    reference_.save(state_);
+    reference_buffers_ = atmosphere_.reversible_sponge;
+  }
+  CompareReport compare_to_reference() override {
+    CompareReport report = reference_.compare(state_);
+    report.buffers_differing = atmosphere_.reversible_sponge.particles_differing(reference_buffers_);
+    report.exact = report.exact && report.buffers_differing == 0;
+    return report;
+  }
   const EngineInfo& info() const override { return info_; }
   long long steps_done() const override { return steps_; }
   double time() const override { return static_cast<double>(signed_steps_) * dt_; }
@@ -105,6 +119,7 @@ private:
   Atmosphere<Dim, Number> atmosphere_;
   FailureSlot failure_;
   ReferenceState<Dim, Number> reference_;
+  ReversibleSponge<Dim, Number> reference_buffers_; // the buffers at save_reference
 
   long long steps_ = 0;
   long long signed_steps_ = 0;
@@ -149,6 +164,8 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
     atmosphere_.walls.place(state_, 0.0, 0, dt_);
   }
   atmosphere_.sponge = scene.sponge;
+  // The floating references have no lattice to keep bits of: their sponge is the irreversible one.
+  if (scene.sponge.enabled && scene.sponge.reversible && Traits::is_lattice) atmosphere_.reversible_sponge = ReversibleSponge<Dim, Number>(scene.sponge, state_, dt_);
   const std::vector<double> hydrostatic_by_id = std::move(initial->hydrostatic_pressure);
   const std::vector<double> entropy_by_id = std::move(initial->entropy);
   initial.reset();
@@ -177,7 +194,8 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
     atmosphere_.flow_velocity = scene.flow_velocity;
     atmosphere_.walls_moving = scene.terrain.enabled;
   }
-  if (scene.sponge.enabled) info_.irreversible_terms.push_back(describe_sponge(scene.sponge));
+  if (atmosphere_.reversible_sponge.enabled()) info_.terms.push_back(atmosphere_.reversible_sponge.describe(scene.sponge));
+  else if (scene.sponge.enabled) info_.irreversible_terms.push_back(describe_sponge(scene.sponge) + ": irreversible");
 
   // The floor: 1e-6 M c^2, about the internal energy of a 0.1% compression
   // of all the fluid; it matters only for scenes that start almost without energy.
@@ -197,7 +215,8 @@ void Simulation<Dim, Number>::relax(long long steps, double damping) {
   text << "relaxation: " << steps << " damped steps (damping " << damping << " per step), max speed left "
        << max_speed() << " m/s";
   info_.setup_steps.push_back(text.str());
-  // t = 0 is the relaxed state.
+  // t = 0 is the relaxed state, with empty dissipation buffers.
+  atmosphere_.reversible_sponge.clear();
   steps_ = 0;
   signed_steps_ = 0;
   max_speed_seen_ = 0;
@@ -339,6 +358,7 @@ template <int Dim, class Number>
 void Simulation<Dim, Number>::step() {
   // The impulses at hand are those for kick_scale_[0] at the current q.
   const bool continuity = state_.continuity;
+  atmosphere_.before_step(state_, direction_, failure_, steps_);
   int operations_done = 0;
   try {
     kick();
@@ -364,14 +384,17 @@ void Simulation<Dim, Number>::step() {
       kick();
       ++operations_done;
     }
+    // kick_scale_[stages] == kick_scale_[0]: the impulses stay valid for the
+    // next step's first kick (dissipation changes momenta only). A failing
+    // damping has taken itself back.
+    atmosphere_.after_step(state_, dt_, direction_, failure_, steps_);
   } catch (const RunFailure&) {
     // Back to the state at the start of the step (the last good data).
     undo(operations_done);
+    FailureSlot unused;
+    atmosphere_.undo_before_step(state_, direction_, unused, steps_);
     throw;
   }
-  // kick_scale_[stages] == kick_scale_[0]: the impulses stay valid for the
-  // next step's first kick (dissipation changes momenta only).
-  atmosphere_.after_step(state_, dt_);
 }
 
 template <int Dim, class Number>
@@ -458,12 +481,14 @@ StateRecord Simulation<Dim, Number>::export_state() {
   record.energy_reference = energy_watch_.reference;
   record.energy_scale = energy_watch_.scale;
   export_particles(state_, forces_, scene_, record);
+  atmosphere_.reversible_sponge.export_buffers(record);
   return record;
 }
 
 template <int Dim, class Number>
 void Simulation<Dim, Number>::import_state(const StateRecord& record) {
   import_particles(state_, info_.lattice, record);
+  atmosphere_.reversible_sponge.import_buffers(record);
   steps_ = record.steps;
   signed_steps_ = record.signed_steps;
   direction_ = record.direction;

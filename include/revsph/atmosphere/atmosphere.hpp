@@ -1,15 +1,22 @@
-// The atmosphere's part of the step: a module the stepper calls at two
-// named sites, whose place in the step is part of the reversibility
-// argument.
+// The atmosphere's part of the step: a module the stepper calls at named
+// sites, whose place in the step is part of the reversibility argument.
 //   after_drift: the prescribed wall motion. The walls are placed by the
 //     step index alone, after every drift at the step's end and after its
 //     undo at the step's start, so a reversed run retraces them.
-//   after_step: dissipation (the sponge), once the step's last kick is done;
-//     it changes momenta only, so the impulses stay valid for the next kick.
+//   after_step / before_step: dissipation (the sponge). Forward, the damping
+//     S follows the step L. The reversible sponge runs a reversed step
+//     (direction -1, momenta flipped) as L after R S^-1 R (R the flip), the
+//     inverse damping before the step at the positions the forward damping
+//     saw, so that flip, N steps, flip undoes N steps bit for bit, buffers
+//     included. Damping changes momenta only, so the impulses stay valid
+//     for the next kick. The irreversible sponge damps after every step in
+//     either direction.
 #pragma once
 
 #include "revsph/atmosphere/conveyed_walls.hpp"
+#include "revsph/atmosphere/reversible_sponge.hpp"
 #include "revsph/atmosphere/sponge.hpp"
+#include "revsph/failure.hpp"
 #include "revsph/lattice_state.hpp"
 
 namespace revsph {
@@ -19,13 +26,23 @@ struct Atmosphere {
   ConveyedWalls<Dim, Number> walls;
   bool walls_moving = false;  // once the flow has started over a terrain
   Sponge sponge;
+  ReversibleSponge<Dim, Number> reversible_sponge; // enabled when the sponge is reversible
   double flow_velocity = 0.0; // U, m/s; 0 until the flow starts
 
   void after_drift(LatticeState<Dim, Number>& state, long long walls_signed_step, double dt) const {
     if (walls_moving) walls.place(state, flow_velocity, walls_signed_step, dt);
   }
-  void after_step(LatticeState<Dim, Number>& state, double dt) const {
-    if (sponge.enabled) apply_rayleigh_sponge(state, sponge, flow_velocity, dt);
+  void before_step(LatticeState<Dim, Number>& state, int direction, FailureSlot& failure, long long step) {
+    if (direction < 0) reversible_sponge.apply(state, flow_velocity, true, false, failure, step);
+  }
+  // Takes back before_step (the step after it failed).
+  void undo_before_step(LatticeState<Dim, Number>& state, int direction, FailureSlot& failure, long long step) {
+    if (direction < 0) reversible_sponge.apply(state, flow_velocity, true, true, failure, step);
+  }
+  void after_step(LatticeState<Dim, Number>& state, double dt, int direction, FailureSlot& failure, long long step) {
+    if (!sponge.enabled) return;
+    if (!reversible_sponge.enabled()) apply_rayleigh_sponge(state, sponge, flow_velocity, dt);
+    else if (direction > 0) reversible_sponge.apply(state, flow_velocity, false, false, failure, step);
   }
 };
 

@@ -34,9 +34,12 @@ struct Terrain {
 
 // Rayleigh damping under the lid, tau(z) = rate sin^2(pi/2 (z - z_b)/(z_t - z_b))
 // for z_b <= z <= z_t, acting on u - U and w (Durran & Klemp 1983).
-// Dissipative: a scene with a sponge is not reversible.
+// Reversible by default: the bits each damping step removes are kept in
+// per-particle information buffers (reversible_sponge.hpp); with
+// `reversible = false` they are discarded and the scene is not reversible.
 struct Sponge {
   bool enabled = false;
+  bool reversible = true;
   double bottom = 0.0; // z_b, m
   double top = 0.0;    // z_t, m (the lid)
   double rate = 0.0;   // alpha, 1/s

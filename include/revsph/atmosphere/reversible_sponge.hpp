@@ -1,0 +1,252 @@
+// The Rayleigh sponge made reversible: each damped momentum component keeps
+// the bits its damping destroys in an information buffer
+// (information_buffer.hpp), so the damping is a bijection on (p, B).
+//
+// Keep factor. n(z) / d with d = 2^32, from a table of n at heights
+// z_k = z_b + k dz (dz a power of two of lattice units, about 1 m), computed
+// once at setup from the sponge's rate profile, and interpolated linearly
+// between entries in integers: no floating point and no libm at run time,
+// so the factor is a function of the integer height alone and the reverse
+// step sees the same factor as the forward one.
+//
+// Place in the step. Forward, the damping S follows the leapfrog step L:
+// F = S L. The reversed step (momenta flipped, direction -1) is
+// G = L (R S^-1 R), R the momentum flip: the inverse squeeze applied to the
+// flipped momenta before the step, at the same positions the forward squeeze
+// saw. Then R G R = F^-1, so flip, N steps, flip undoes N steps, buffers
+// included.
+#pragma once
+
+#include "revsph/atmosphere/terrain.hpp"
+#include "revsph/engine.hpp"
+#include "revsph/failure.hpp"
+#include "revsph/information_buffer.hpp"
+#include "revsph/lattice_state.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace revsph {
+
+template <int Dim, class Number>
+class ReversibleSponge {
+  using Traits = NumberTraits<Number>;
+  using State = LatticeState<Dim, Number>;
+
+public:
+  ReversibleSponge() = default;
+  // The table for `sponge` on the state's lattice, and empty buffers for
+  // every particle (by id: a buffer stays with its particle through sorts).
+  ReversibleSponge(const Sponge& sponge, const State& state, double dt) {
+    if (!sponge.enabled) return;
+    enabled_ = true;
+    // dz: the power of two of lattice units nearest to 1 m (at least 1).
+    const int exponent = std::max(0, static_cast<int>(std::lround(std::log2(1.0 / state.position_quantum))));
+    shift_ = std::min(exponent, 62);
+    const double dz = std::ldexp(state.position_quantum, shift_);
+    bottom_ = static_cast<int128>(std::floor((sponge.bottom - state.box_lower[Dim - 1]) / state.position_quantum));
+    const double bottom = static_cast<double>(bottom_) * state.position_quantum; // m above the box's lower edge
+    const auto entries = static_cast<std::size_t>(std::ceil((sponge.top - state.box_lower[Dim - 1] - bottom) / dz)) + 2;
+    numerator_.resize(entries);
+    for (std::size_t k = 0; k < entries; ++k) {
+      const double z = state.box_lower[Dim - 1] + bottom + static_cast<double>(k) * dz;
+      numerator_[k] = keep_factor_numerator(sponge.damping_rate(z) * dt);
+    }
+    // The profile must not damp less with height (the interpolation is
+    // written for a falling n).
+    for (std::size_t k = 1; k < entries; ++k) numerator_[k] = std::min(numerator_[k], numerator_[k - 1]);
+    buffer_x_.resize(state.size());
+    buffer_z_.resize(state.size());
+    done_.resize(state.size());
+  }
+
+  bool enabled() const { return enabled_; }
+
+  // n of the keep factor n / 2^32 at lattice height q_z.
+  std::uint64_t numerator_at(int128 height) const {
+    if (height <= bottom_) return keep_factor_denominator;
+    const auto offset = static_cast<std::uint64_t>(height - bottom_);
+    const std::size_t k = static_cast<std::size_t>(offset >> shift_);
+    if (k + 1 >= numerator_.size()) return numerator_.back();
+    const std::uint64_t fraction = offset & ((std::uint64_t(1) << shift_) - 1);
+    const std::uint64_t fall = numerator_[k] - numerator_[k + 1];
+    const auto step = static_cast<std::uint64_t>((static_cast<uint128>(fall) * fraction) >> shift_);
+    return numerator_[k] - step;
+  }
+
+  // One application to every fluid particle in the layer. Forward (after
+  // the step): squeeze. Reversed (before the step, momenta flipped): the
+  // inverse squeeze of the flipped momenta. `inverse` undoes either of them
+  // (a failing step takes back what it did). The x reference of particle a
+  // is round(m_a U / dp), an integer, so adding and subtracting it is exact.
+  // A component that does not fit the lattice stops the run with every
+  // particle as it was.
+  void apply(State& state, double flow_velocity, bool reversed, bool inverse, FailureSlot& failure, long long step) {
+    if constexpr (Traits::is_lattice) {
+      if (enabled_) apply_on_lattice(state, flow_velocity, reversed, inverse, failure, step);
+    }
+  }
+
+private:
+  void apply_on_lattice(State& state, double flow_velocity, bool reversed, bool inverse, FailureSlot& failure,
+                        long long step) {
+    const bool unsqueezing = reversed != inverse;
+    auto& particles = state.particles;
+    const std::size_t count = state.size();
+    long long damped = 0;
+#pragma omp parallel for schedule(static) reduction(+ : damped)
+    for (std::size_t a = 0; a < count; ++a) {
+      done_[a] = 0;
+      if (particles.kind[a] != Kind::fluid) continue;
+      const std::uint64_t n = numerator_at(Traits::widen(particles.position[Dim - 1][a]));
+      if (n == keep_factor_denominator) continue;
+      const std::uint32_t id = particles.id[a];
+      const Number reference = reference_of(state, a, flow_velocity);
+      if (!exchange(particles.momentum[0][a], reference, buffer_x_[id], n, reversed, unsqueezing)) {
+        failure.record(id, "lattice overflow in the reversible sponge");
+        continue;
+      }
+      if (!exchange(particles.momentum[Dim - 1][a], Number(0), buffer_z_[id], n, reversed, unsqueezing)) {
+        exchange(particles.momentum[0][a], reference, buffer_x_[id], n, reversed, !unsqueezing);
+        failure.record(id, "lattice overflow in the reversible sponge");
+        continue;
+      }
+      done_[a] = 1;
+      ++damped;
+    }
+    if (failure.failed) {
+#pragma omp parallel for schedule(static)
+      for (std::size_t a = 0; a < count; ++a) {
+        if (!done_[a]) continue;
+        const std::uint64_t n = numerator_at(Traits::widen(particles.position[Dim - 1][a]));
+        const std::uint32_t id = particles.id[a];
+        exchange(particles.momentum[Dim - 1][a], Number(0), buffer_z_[id], n, reversed, !unsqueezing);
+        exchange(particles.momentum[0][a], reference_of(state, a, flow_velocity), buffer_x_[id], n, reversed, !unsqueezing);
+      }
+      failure.raise_if_failed(step);
+    }
+    damped_particle_steps_ += unsqueezing ? -damped : damped;
+  }
+
+public:
+
+  // Bits held, summed over all buffers, and the most held by one particle.
+  std::uint64_t bits_total() const {
+    std::uint64_t total = 0;
+    for (std::size_t id = 0; id < buffer_x_.size(); ++id) total += buffer_x_[id].bit_length() + buffer_z_[id].bit_length();
+    return total;
+  }
+  std::uint64_t bits_max_particle() const {
+    std::uint64_t largest = 0;
+    for (std::size_t id = 0; id < buffer_x_.size(); ++id) {
+      largest = std::max<std::uint64_t>(largest, buffer_x_[id].bit_length() + buffer_z_[id].bit_length());
+    }
+    return largest;
+  }
+  long long damped_particle_steps() const { return damped_particle_steps_; }
+
+  DissipationReport report() const {
+    if (!enabled_) return {};
+    return {true, bits_total(), bits_max_particle(), damped_particle_steps_};
+  }
+
+  // Every buffer in id order, x then z per particle.
+  void mix_into(StateHash& hash) const {
+    for (std::size_t id = 0; id < buffer_x_.size(); ++id) {
+      buffer_x_[id].mix_into(hash);
+      buffer_z_[id].mix_into(hash);
+    }
+  }
+
+  // Particles whose buffers differ from those of `other` (the same scene).
+  std::int64_t particles_differing(const ReversibleSponge& other) const {
+    std::int64_t differing = 0;
+    for (std::size_t id = 0; id < buffer_x_.size(); ++id) {
+      const bool same = id < other.buffer_x_.size() && buffer_x_[id] == other.buffer_x_[id] && buffer_z_[id] == other.buffer_z_[id];
+      differing += !same;
+    }
+    return differing;
+  }
+
+  void export_buffers(StateRecord& record) const {
+    record.sponge_buffer_x = buffer_x_;
+    record.sponge_buffer_z = buffer_z_;
+    record.damped_particle_steps = damped_particle_steps_;
+  }
+  // A record without buffers (a snapshot of a scene without the reversible
+  // sponge) is refused for a scene with one, and the other way round.
+  void import_buffers(const StateRecord& record) {
+    const std::size_t expected = enabled_ ? buffer_x_.size() : 0;
+    if (record.sponge_buffer_x.size() != expected || record.sponge_buffer_z.size() != expected) {
+      throw InputError(std::string("restart: ") +
+                       (enabled_ ? "the scene has a reversible sponge, the state has no sponge buffers for it"
+                                 : "the state holds sponge buffers, the scene has no reversible sponge"));
+    }
+    if (!enabled_) return;
+    buffer_x_ = record.sponge_buffer_x;
+    buffer_z_ = record.sponge_buffer_z;
+    damped_particle_steps_ = record.damped_particle_steps;
+  }
+
+  // Empties every buffer (the state at t = 0, after the irreversible setup).
+  void clear() {
+    for (auto& buffer : buffer_x_) buffer = InformationBuffer();
+    for (auto& buffer : buffer_z_) buffer = InformationBuffer();
+    damped_particle_steps_ = 0;
+  }
+
+  // The buffers in id order, x then z: for the hash, the comparison and snapshots.
+  const std::vector<InformationBuffer>& buffers_x() const { return buffer_x_; }
+  const std::vector<InformationBuffer>& buffers_z() const { return buffer_z_; }
+  std::vector<InformationBuffer>& buffers_x() { return buffer_x_; }
+  std::vector<InformationBuffer>& buffers_z() { return buffer_z_; }
+
+  std::string describe(const Sponge& sponge) const {
+    std::ostringstream text;
+    text << "Rayleigh sponge above z = " << sponge.bottom << " m (rate " << sponge.rate
+         << " 1/s at the lid) damps u - U and w: reversible (buffered), keep factor n(z)/2^32 tabulated every "
+         << std::ldexp(1.0, shift_) << " lattice units";
+    return text.str();
+  }
+
+private:
+  static Number reference_of(const State& state, std::size_t a, double flow_velocity) {
+    Number reference{};
+    Traits::from_real(state.particles.mass[a] * flow_velocity / state.momentum_quantum, reference);
+    return reference;
+  }
+  // Squeezes (or unsqueezes) p - reference; `flipped`: the state's momentum
+  // is -p, so p is negated before and after.
+  static bool exchange(Number& momentum, const Number& reference, InformationBuffer& buffer, std::uint64_t n,
+                       bool flipped, bool unsqueezing) {
+    Number p = momentum;
+    if (flipped && !Traits::negate(momentum, p)) return false;
+    const bool fits = unsqueezing ? unsqueeze_deviation(p, reference, buffer, n, keep_factor_denominator)
+                                  : squeeze_deviation(p, reference, buffer, n, keep_factor_denominator);
+    if (!fits) return false;
+    Number result = p;
+    if (flipped && !Traits::negate(p, result)) {
+      // Undo the exchange: the buffer goes back with the momentum untouched.
+      const bool restored = unsqueezing ? squeeze_deviation(p, reference, buffer, n, keep_factor_denominator)
+                                        : unsqueeze_deviation(p, reference, buffer, n, keep_factor_denominator);
+      (void)restored;
+      return false;
+    }
+    momentum = result;
+    return true;
+  }
+
+  bool enabled_ = false;
+  int shift_ = 0;            // dz = 2^shift lattice units
+  int128 bottom_ = 0;        // lattice height of z_b
+  std::vector<std::uint64_t> numerator_; // n at z_b + k dz
+  std::vector<InformationBuffer> buffer_x_, buffer_z_; // by id
+  std::vector<std::uint8_t> done_; // by slot: applied in the current call (for the undo of a failing one)
+  long long damped_particle_steps_ = 0;
+};
+
+} // namespace revsph

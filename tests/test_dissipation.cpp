@@ -1,0 +1,128 @@
+// The reversible Rayleigh sponge: damping that keeps the bits it destroys
+// in per-particle information buffers, so a damped run comes back exactly.
+#include "helpers.hpp"
+
+#include <doctest/doctest.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+
+using namespace revsph;
+using namespace revsph::testing;
+
+namespace {
+
+// A 60 km T-REX channel at dr = 1 km with its sponge from 19 km, a short
+// relaxation, and the flow started: a third of the gas is in the sponge.
+Scene damped_channel(const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> overrides = {"domain.size=[60000.0,26000.0]", "terrain.crest=30000.0",
+                                        "particles.spacing=1000.0",      "initial.relaxation_steps=20",
+                                        "initial.density_matching_sweeps=10", "sponge.rate=0.05"};
+  overrides.insert(overrides.end(), extra.begin(), extra.end());
+  return case_scene("trex_baseline", overrides);
+}
+
+} // namespace
+
+TEST_SUITE("dissipation") {
+
+TEST_CASE("the sponge is reversible by default and info says so; sponge.reversible = false is listed as irreversible") {
+  auto buffered = make_engine(damped_channel());
+  CHECK(buffered->info().irreversible_terms.empty());
+  const auto& terms = buffered->info().terms;
+  CHECK(std::any_of(terms.begin(), terms.end(), [](const std::string& t) { return t.find("reversible (buffered)") != std::string::npos; }));
+  auto plain = make_engine(damped_channel({"sponge.reversible=false"}));
+  REQUIRE(plain->info().irreversible_terms.size() == 1);
+  CHECK(plain->info().irreversible_terms[0].find("irreversible") != std::string::npos);
+}
+
+TEST_CASE("a damped channel roundtrips exactly, buffers included, at every width that holds it") {
+  for (const std::string width : {"int64", "int128", "checked128"}) {
+    CAPTURE(width);
+    auto engine = make_engine(damped_channel({"lattice.width=" + width}));
+    const std::uint64_t start = engine->state_hash();
+    engine->save_reference();
+    engine->advance(200);
+    const DissipationReport damped = engine->dissipation();
+    MESSAGE(width, ": after 200 steps ", damped.buffer_bits_total, " buffer bits in all, at most ",
+            damped.buffer_bits_max_particle, " for one particle, ", damped.damped_particle_steps, " damped particle-steps");
+    CHECK(damped.buffered);
+    CHECK(damped.damped_particle_steps > 0);
+    CHECK(damped.buffer_bits_total > 0);
+    CHECK(engine->compare_to_reference().buffers_differing > 0); // the buffers are state: they differ mid-run
+    engine->flip_momenta();
+    engine->advance(200);
+    engine->flip_momenta();
+    const CompareReport back = engine->compare_to_reference();
+    CHECK(back.exact);
+    CHECK(back.buffers_differing == 0);
+    CHECK(engine->state_hash() == start);
+    CHECK(engine->dissipation().buffer_bits_total == 0);
+    CHECK(engine->dissipation().damped_particle_steps == 0);
+  }
+}
+
+TEST_CASE("control: the irreversible sponge does not come back") {
+  auto engine = make_engine(damped_channel({"sponge.reversible=false"}));
+  CHECK(!engine->dissipation().buffered);
+  CHECK(!roundtrip(*engine, 200).exact);
+}
+
+TEST_CASE("the buffered damping is the irreversible one to within three lattice units per component and step") {
+  // One step from the same state: positions are the same (the damping acts
+  // after the drift); momenta differ by the rounding of m U (0.5), the keep
+  // factor's 2^-32 grid and its interpolation, and floor-with-digit against
+  // round (1).
+  // No relaxation: it damps with the scene's sponge too, so the two would
+  // start from different relaxed states.
+  auto buffered = make_engine(damped_channel({"initial.relaxation_steps=0"}));
+  auto plain = make_engine(damped_channel({"initial.relaxation_steps=0", "sponge.reversible=false"}));
+  {
+    const StateRecord a = buffered->export_state(), b = plain->export_state();
+    CHECK((a.position[0] == b.position[0] && a.position[1] == b.position[1] && a.momentum[0] == b.momentum[0] &&
+           a.momentum[1] == b.momentum[1])); // the same start
+  }
+  buffered->advance(1);
+  plain->advance(1);
+  const StateRecord a = buffered->export_state();
+  const StateRecord b = plain->export_state();
+  int128 largest_momentum = 0, largest_position = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    for (int axis = 0; axis < 2; ++axis) {
+      int128 dp = a.momentum[axis][i] - b.momentum[axis][i];
+      int128 dq = a.position[axis][i] - b.position[axis][i];
+      largest_momentum = std::max(largest_momentum, dp < 0 ? -dp : dp);
+      largest_position = std::max(largest_position, dq < 0 ? -dq : dq);
+    }
+  }
+  MESSAGE("largest momentum difference after one damped step: ", decimal(largest_momentum), " lattice units");
+  CHECK(largest_position == 0);
+  CHECK(largest_momentum <= 3);
+  CHECK(buffered->state_hash() != plain->state_hash()); // the buffers differ, and so does the hash
+}
+
+TEST_CASE("the damped channel gives the same bits on one and two threads, and restarts exactly") {
+  omp_set_num_threads(1);
+  auto one = make_engine(damped_channel());
+  one->advance(60);
+  omp_set_num_threads(2);
+  auto two = make_engine(damped_channel());
+  two->advance(30);
+  const StateRecord middle = two->export_state();
+  two->advance(30);
+  CHECK(one->state_hash() == two->state_hash());
+  auto restarted = make_engine(damped_channel({"initial.relaxation_steps=0"}));
+  restarted->import_state(middle);
+  restarted->advance(30);
+  CHECK(restarted->state_hash() == one->state_hash());
+  // Control: a state without its buffers is refused.
+  StateRecord stripped = middle;
+  stripped.sponge_buffer_x.clear();
+  stripped.sponge_buffer_z.clear();
+  auto refusing = make_engine(damped_channel({"initial.relaxation_steps=0"}));
+  CHECK_THROWS_AS(refusing->import_state(stripped), InputError);
+  omp_set_num_threads(1);
+}
+
+} // TEST_SUITE
