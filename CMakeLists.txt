@@ -39,6 +39,7 @@ add_library(revsph_core
   src/scene.cpp
   src/scene_values.cpp
   src/setup.cpp
+  src/footprint.cpp
   src/engine.cpp
   src/engine_2d.cpp
   src/engine_3d.cpp

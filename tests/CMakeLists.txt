@@ -10,13 +10,14 @@ add_executable(revsph_tests
   test_atmosphere.cpp
   test_acoustic.cpp
   test_stability.cpp
-  test_methods.cpp)
+  test_methods.cpp
+  test_footprint.cpp)
 target_link_libraries(revsph_tests PRIVATE revsph_core doctest::doctest)
 target_compile_definitions(revsph_tests PRIVATE REVSPH_CASES_DIR="${CMAKE_SOURCE_DIR}/cases")
 
 # One ctest entry per doctest suite, so ctest's summary shows what failed and
 # the two cores run suites side by side.
-foreach(suite lattice kernels scene reversibility conservation snapshot fuzz atmosphere acoustic stability methods)
+foreach(suite lattice kernels scene footprint reversibility conservation snapshot fuzz atmosphere acoustic stability methods)
   add_test(NAME ${suite} COMMAND revsph_tests --test-suite=${suite})
   # ctest -j 2 runs two suites at once: one thread each, no oversubscription.
   # The thread-count test sets 1 and 2 threads itself.
@@ -35,3 +36,4 @@ add_test(NAME linear_theory COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/l
 # The w metric itself: exact linear w on displaced particle layers scores
 # exactly when the linear w is taken at the particles (docs/mountain-waves.md, section 3).
 add_test(NAME mountain_wave_metrics COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/mountain_waves.py --self-check)
+add_test(NAME cli_bad_days COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_days.sh $<TARGET_FILE:revsph> ${CMAKE_SOURCE_DIR}/cases)

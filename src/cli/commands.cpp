@@ -2,6 +2,7 @@
 
 #include "progress.hpp"
 #include "revsph/failure.hpp"
+#include "revsph/footprint.hpp"
 #include "revsph/io/snapshot.hpp"
 #include "revsph/json.hpp"
 #include "session.hpp"
@@ -209,6 +210,13 @@ int guarded(Body&& body) {
     return exit_run_failed;
   } catch (const std::runtime_error& error) {
     std::fprintf(stderr, "revsph: error: %s\n", error.what());
+    return exit_run_failed;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "revsph: error: out of memory (an allocation failed; peak resident memory %s)\n",
+                 byte_text(static_cast<double>(peak_rss_bytes())).c_str());
+    return exit_run_failed;
+  } catch (const std::length_error& error) {
+    std::fprintf(stderr, "revsph: error: out of memory (%s)\n", error.what());
     return exit_run_failed;
   }
 }

@@ -1,5 +1,6 @@
 #include "session.hpp"
 
+#include "revsph/footprint.hpp"
 #include "revsph/io/snapshot.hpp"
 
 #include <csignal>
@@ -49,6 +50,8 @@ Session open_session(const CommonOptions& common, bool with_output) {
   } else {
     session.scene = parse_scene_file(common.case_path, common.overrides);
   }
+  // Nothing of the scene's size is allocated before its estimate fits.
+  check_footprint(session.scene);
   session.engine = make_engine(session.scene);
   if (session.restarted) {
     try {
