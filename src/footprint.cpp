@@ -167,4 +167,17 @@ void check_footprint(const Scene& scene) {
   throw InputError(message);
 }
 
+void check_thread_stacks(int threads) {
+  if (threads <= 1) return;
+  struct rlimit stack {};
+  double stack_bytes = 8.0 * 1024 * 1024;
+  if (getrlimit(RLIMIT_STACK, &stack) == 0 && stack.rlim_cur != RLIM_INFINITY) stack_bytes = static_cast<double>(stack.rlim_cur);
+  const MemoryAvailable available = memory_available();
+  const double needed = (threads - 1) * stack_bytes;
+  if (needed + 64.0e6 > available.address_space) {
+    throw InputError("--threads " + std::to_string(threads) + ": the threads' stacks take about " + byte_text(needed) +
+                     " of address space; " + byte_text(available.address_space) + " available (RLIMIT_AS)");
+  }
+}
+
 } // namespace revsph

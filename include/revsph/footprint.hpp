@@ -35,6 +35,10 @@ MemoryAvailable memory_available();
 // A available (...)" when the estimate does not fit.
 void check_footprint(const Scene& scene);
 
+// Throws InputError naming --threads when the stacks of `threads` OpenMP
+// threads (RLIMIT_STACK each) do not fit an address-space limit.
+void check_thread_stacks(int threads);
+
 // 1234567890 -> "1.23 GB"; binary prefixes are not used.
 std::string byte_text(double bytes);
 

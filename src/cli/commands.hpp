@@ -8,6 +8,11 @@
 
 namespace revsph::cli {
 
+// The ranges the command line accepts.
+constexpr int max_threads = 1024;
+constexpr long long max_steps = 1000000000000000LL; // 10^15
+constexpr double max_until = 1e15;                  // s
+
 struct CommonOptions {
   std::string case_path; // empty: the embedded default scene
   std::vector<std::string> overrides;

@@ -33,7 +33,10 @@ std::vector<std::string> lines_of(const std::string& text) {
 
 Session open_session(const CommonOptions& common, bool with_output) {
   Session session;
-  if (common.threads > 0) omp_set_num_threads(common.threads);
+  if (common.threads > 0) {
+    check_thread_stacks(common.threads);
+    omp_set_num_threads(common.threads);
+  }
   session.threads = omp_get_max_threads();
   Snapshot snapshot;
   if (!common.restart.empty()) {
