@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -102,7 +104,39 @@ double Scene::stability_limit() const {
   return stable_courant(integrator) * support_radius() / signal_speed();
 }
 
+bool plain_name(const std::string& name) {
+  if (name.empty() || name.size() > max_name_length || name.front() == '.') return false;
+  return std::all_of(name.begin(), name.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.';
+  });
+}
+
 namespace {
+
+const std::set<std::string>& scene_sections() {
+  static const std::set<std::string> sections = {"scene", "domain", "particles", "kernel", "material",
+                                                 "sph", "gravity", "lattice", "time", "initial", "wave_mode", "terrain", "flow",
+                                                 "sponge", "fluid", "output"};
+  return sections;
+}
+
+// A TOML basic string holding `text` exactly.
+std::string toml_string(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      char escape[8];
+      std::snprintf(escape, sizeof escape, "\\u%04x", static_cast<unsigned char>(c));
+      out += escape;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
 
 // Applies one "section.key=value" override to the parsed document. The
 // value is read as TOML; if that fails, as a bare string.
@@ -120,6 +154,14 @@ void apply_override(toml::table& document, const std::string& assignment) {
   if (parts.empty() || std::any_of(parts.begin(), parts.end(), [](auto& p) { return p.empty(); })) {
     throw InputError(where + ": " + path + ": expected section.key=value");
   }
+  // One key, one value: a line break would let a second assignment in.
+  if (std::any_of(assignment.begin(), assignment.end(), [](char c) { return c == '\n' || c == '\r' || c == '\0'; })) {
+    throw InputError(where + ": " + path + ": a --set value must be one line (no line break)");
+  }
+  if (parts.size() != 2) {
+    throw InputError(where + ": " + path + ": expected section.key=value (one section, one key)");
+  }
+  if (!scene_sections().count(parts[0])) throw InputError(where + ": " + parts[0] + ": unknown section");
   toml::table* table = &document;
   for (size_t i = 0; i + 1 < parts.size(); ++i) {
     toml::node* child = table->get(parts[i]);
@@ -132,13 +174,15 @@ void apply_override(toml::table& document, const std::string& assignment) {
     }
     table = child->as_table();
   }
+  // A bare word is a string; either way the value carries the --set
+  // argument as its source, so every error about it names the argument.
   toml::table parsed;
   try {
     parsed = toml::parse("value = " + value_text, where);
   } catch (const toml::parse_error&) {
-    parsed = toml::parse("value = \"\"", where);
-    parsed.insert_or_assign("value", value_text);
+    parsed = toml::parse("value = " + toml_string(value_text), where);
   }
+  if (parsed.size() != 1) throw InputError(where + ": " + path + ": expected one value");
   toml::node* value = parsed.get("value");
   table->insert_or_assign(parts.back(), std::move(*value));
   // insert_or_assign keeps the source of the moved node: "--set ..." line 1.
@@ -156,10 +200,7 @@ Scene read_scene(const toml::table& document, const std::string& source) {
   Scene scene;
 
   for (auto&& [key, node] : document) {
-    static const std::set<std::string> sections = {"scene", "domain", "particles", "kernel", "material",
-                                                   "sph", "gravity", "lattice", "time", "initial", "wave_mode", "terrain", "flow",
-                                                   "sponge", "fluid", "output"};
-    if (!sections.count(std::string(key.str()))) {
+    if (!scene_sections().count(std::string(key.str()))) {
       throw InputError(node_location(node, source) + ": " + std::string(key.str()) + ": unknown section");
     }
     if (key.str() != "fluid" && !node.is_table()) {
@@ -171,6 +212,10 @@ Scene read_scene(const toml::table& document, const std::string& source) {
 
   SectionReader about = section("scene");
   scene.name = about.text("name", "unnamed");
+  if (!plain_name(scene.name)) {
+    about.fail("name", "must be a plain file-name stem: 1 to " + std::to_string(max_name_length) +
+                           " letters, digits, '_', '-' or '.', not starting with '.' (it names the output files)");
+  }
   scene.description = about.text("description", "");
   scene.dimension = static_cast<int>(about.integer("dimension", 2));
   if (scene.dimension != 2 && scene.dimension != 3) about.fail("dimension", "must be 2 or 3");
@@ -225,7 +270,8 @@ Scene read_scene(const toml::table& document, const std::string& source) {
     if (scene.background_pressure_fraction < 0 || scene.background_pressure_fraction > 1) {
       material.fail("background_pressure_fraction", "must be in [0, 1]");
     }
-  } else {
+  }
+  if (scene.eos.type != EosType::ideal_gas) { // liquid and isothermal: P from c^2
     scene.eos.sound_speed = material.number("sound_speed", 0.0);
     check_positive(material, "sound_speed", scene.eos.sound_speed);
   }
@@ -459,16 +505,25 @@ Scene read_scene(const toml::table& document, const std::string& source) {
   return scene;
 }
 
+std::string too_long(const std::string& source, std::uintmax_t bytes) {
+  return source + ": the scene holds " + std::to_string(bytes) + " bytes; at most " + std::to_string(max_scene_bytes) +
+         " are read (snapshots keep the scene text whole)";
+}
+
 } // namespace
 
 Scene parse_scene_text(const std::string& text, const std::string& source_name,
                        const std::vector<std::string>& overrides) {
+  if (text.size() > max_scene_bytes) throw InputError(too_long(source_name, text.size()));
   toml::table document;
   try {
     document = toml::parse(text, source_name);
   } catch (const toml::parse_error& error) {
     throw InputError(source_name + ":" + std::to_string(error.source().begin.line) + ": " +
                      std::string(error.description()));
+  }
+  if (document.empty()) {
+    throw InputError(source_name + ": the scene is empty (no section, no key): a scene needs at least one [[fluid]] block");
   }
   for (const auto& assignment : overrides) apply_override(document, assignment);
   Scene scene = read_scene(document, source_name);
@@ -479,10 +534,16 @@ Scene parse_scene_text(const std::string& text, const std::string& source_name,
 }
 
 Scene parse_scene_file(const std::string& path, const std::vector<std::string>& overrides) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) throw InputError(path + ": is a folder, not a scene file");
+  const auto bytes = std::filesystem::file_size(path, error);
+  if (!error && bytes > max_scene_bytes) throw InputError(too_long(path, bytes));
   std::ifstream file(path, std::ios::binary);
   if (!file) throw InputError(path + ": cannot open the scene file");
   std::stringstream buffer;
   buffer << file.rdbuf();
+  if (file.bad()) throw InputError(path + ": cannot read the scene file");
+
   return parse_scene_text(buffer.str(), path, overrides);
 }
 

@@ -155,6 +155,14 @@ struct Scene {
   bool has_walls() const;
 };
 
+// A scene name names the output files: a plain stem of letters, digits,
+// '_', '-' and '.', not starting with '.', 1 to max_name_length characters.
+constexpr std::size_t max_name_length = 100;
+bool plain_name(const std::string& name);
+
+// The largest scene text read (snapshots store it whole).
+constexpr std::size_t max_scene_bytes = 16 * 1024 * 1024;
+
 // Parses and validates. Throws InputError with one line naming file, line
 // and key. `overrides` are "section.key=value" strings (--set).
 Scene parse_scene_file(const std::string& path, const std::vector<std::string>& overrides);
