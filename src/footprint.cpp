@@ -110,7 +110,10 @@ Footprint estimate_footprint(const Scene& scene) {
   const Vector3 lower = scene.box_lower();
   const Vector3 upper = scene.box_upper();
   double cells = 1;
-  for (int axis = 0; axis < dim; ++axis) cells *= std::max(1.0, std::floor((upper[axis] - lower[axis]) / scene.support_radius()));
+  // As the grid counts them: cells a little wider than the support.
+  for (int axis = 0; axis < dim; ++axis) {
+    cells *= std::max(1.0, std::floor((upper[axis] - lower[axis]) / (scene.support_radius() * (1.0 + 1e-9))));
+  }
   footprint.cells = cells;
 
   // Per particle: the engine's state and step buffers (3 Dim numbers and
