@@ -13,6 +13,7 @@ add_executable(revsph_tests
   test_methods.cpp
   test_footprint.cpp)
 target_link_libraries(revsph_tests PRIVATE revsph_core doctest::doctest)
+target_include_directories(revsph_tests PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(revsph_tests PRIVATE REVSPH_CASES_DIR="${CMAKE_SOURCE_DIR}/cases")
 
 # One ctest entry per doctest suite, so ctest's summary shows what failed and

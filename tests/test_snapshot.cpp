@@ -6,6 +6,7 @@
 #include <doctest/doctest.h>
 #include <filesystem>
 #include <fstream>
+#include <hdf5.h>
 
 using namespace revsph;
 using namespace revsph::testing;
@@ -179,6 +180,91 @@ TEST_CASE("truncated, corrupted or foreign files are refused with a clear error"
   }
   CHECK(refused_count > 0);
   std::filesystem::remove_all(folder);
+}
+
+TEST_CASE("the scene text is a dataset, so a scene over 64 KiB is snapshotted and read back whole") {
+  const std::string folder = temporary_folder("long_scene");
+  std::string text = random_gas_text(2);
+  const std::string comment = "# " + std::string(200, 'c') + "\n";
+  while (text.size() < 300 * 1024) text += comment;
+  Scene scene = parse_scene_text(text, "<long>", {});
+  auto engine = make_engine(scene);
+  engine->advance(3);
+  const std::string path = folder + "/long.h5";
+  write_snapshot(path, engine->export_state(), metadata_of(scene, *engine));
+  const Snapshot snapshot = read_snapshot(path);
+  CHECK(snapshot.metadata.scene_toml == text);
+  CHECK(snapshot.metadata.scene_toml.size() > 300 * 1024);
+  // Control: a different text would not compare equal.
+  CHECK(snapshot.metadata.scene_toml != random_gas_text(2));
+  // A scene over the cap is refused before anything runs.
+  std::string huge = random_gas_text(2);
+  while (huge.size() <= max_scene_bytes) huge += comment;
+  try {
+    parse_scene_text(huge, "<huge>", {});
+    FAIL("a scene over the cap was accepted");
+  } catch (const InputError& error) {
+    CHECK(std::string(error.what()).find("<huge>: the scene holds ") == 0);
+  }
+}
+
+TEST_CASE("a version 1 snapshot, the scene text in an attribute, is read too") {
+  const std::string folder = temporary_folder("version1");
+  Scene scene = random_gas(2);
+  auto engine = make_engine(scene);
+  engine->advance(4);
+  const std::string path = folder + "/v1.h5";
+  write_snapshot(path, engine->export_state(), metadata_of(scene, *engine));
+  // Rewrite it as version 1 wrote it: the scene text as a root attribute.
+  {
+    hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    REQUIRE(file >= 0);
+    REQUIRE(H5Ldelete(file, "scene_toml", H5P_DEFAULT) >= 0);
+    hid_t type = H5Tcopy(H5T_C_S1);
+    H5Tset_size(type, scene.source_text.size());
+    H5Tset_strpad(type, H5T_STR_NULLPAD);
+    hid_t space = H5Screate(H5S_SCALAR);
+    hid_t attribute = H5Acreate2(file, "scene_toml", type, space, H5P_DEFAULT, H5P_DEFAULT);
+    REQUIRE(H5Awrite(attribute, type, scene.source_text.data()) >= 0);
+    H5Aclose(attribute);
+    long long version = 1;
+    hid_t version_attribute = H5Aopen(file, "format_version", H5P_DEFAULT);
+    REQUIRE(H5Awrite(version_attribute, H5T_NATIVE_LLONG, &version) >= 0);
+    H5Aclose(version_attribute);
+    H5Sclose(space);
+    H5Tclose(type);
+    H5Fclose(file);
+  }
+  const Snapshot snapshot = read_snapshot(path);
+  CHECK(snapshot.metadata.scene_toml == scene.source_text);
+  auto resumed = engine_from(snapshot);
+  CHECK(resumed->state_hash() == engine->state_hash());
+  // Control: the same file claiming version 2 lacks the dataset and is refused.
+  {
+    hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    long long version = 2;
+    hid_t version_attribute = H5Aopen(file, "format_version", H5P_DEFAULT);
+    H5Awrite(version_attribute, H5T_NATIVE_LLONG, &version);
+    H5Aclose(version_attribute);
+    H5Fclose(file);
+  }
+  CHECK_THROWS_AS(read_snapshot(path), InputError);
+}
+
+TEST_CASE("a double_double snapshot is read back, checked against the hash of the values as stored") {
+  const std::string folder = temporary_folder("double_double");
+  Scene scene = random_gas(2, {"lattice.width=double_double"});
+  auto engine = make_engine(scene);
+  engine->advance(5);
+  const std::string path = folder + "/dd.h5";
+  const StateRecord state = engine->export_state();
+  write_snapshot(path, state, metadata_of(scene, *engine));
+  const Snapshot snapshot = read_snapshot(path);
+  CHECK(snapshot.state.width == Width::double_double);
+  CHECK(snapshot.metadata.state_hash == hex64(engine->state_hash()));
+  CHECK(hash_state(snapshot.state) == hash_state(state));
+  // Control: the engine's hash is over both halves, so it differs from the stored values' hash.
+  CHECK(hash_state(snapshot.state) != engine->state_hash());
 }
 
 } // TEST_SUITE

@@ -10,7 +10,9 @@ def text(value):
 
 def scene_of(snapshot):
     """snapshot: an open h5py.File. Returns the scene as nested dicts."""
-    scene = tomllib.loads(text(snapshot.attrs["scene_toml"]))
+    # Format version 2 keeps the scene text in a dataset, version 1 in an attribute.
+    stored = snapshot["scene_toml"][()] if "scene_toml" in snapshot else snapshot.attrs["scene_toml"]
+    scene = tomllib.loads(text(stored))
     for line in filter(None, text(snapshot.attrs["scene_overrides"]).splitlines()):
         path, _, value_text = line.partition("=")
         try:

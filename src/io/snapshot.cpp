@@ -89,6 +89,17 @@ void attribute_string(hid_t object, const char* name, const std::string& value) 
   check(H5Awrite(attribute, type, stored.data()), name);
 }
 
+// A fixed-length string dataset: unlike an attribute, no 64 KiB limit.
+void dataset_string(hid_t object, const char* name, const std::string& value) {
+  Handle type(check_id(H5Tcopy(H5T_C_S1), "string type"), H5Tclose);
+  check(H5Tset_size(type, value.empty() ? 1 : value.size()), "string size");
+  check(H5Tset_strpad(type, H5T_STR_NULLPAD), "string pad");
+  Handle space(check_id(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose);
+  Handle set(check_id(H5Dcreate2(object, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), name), H5Dclose);
+  const std::string stored = value.empty() ? std::string(1, '\0') : value;
+  check(H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, stored.data()), name);
+}
+
 template <class T>
 void attribute_number(hid_t object, const char* name, hid_t type, const T* values, hsize_t count) {
   Handle space(check_id(count == 1 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &count, nullptr), "space"), H5Sclose);
@@ -130,11 +141,15 @@ void write_contents(hid_t file, const StateRecord& state, const SnapshotMetadata
   attribute_int(file, "format_version", snapshot_format_version);
   attribute_string(file, "case", metadata.case_name);
   attribute_string(file, "scene_source", metadata.scene_source);
-  attribute_string(file, "scene_toml", metadata.scene_toml);
+  dataset_string(file, "scene_toml", metadata.scene_toml);
   attribute_string(file, "scene_overrides", metadata.scene_overrides);
   attribute_string(file, "program_version", metadata.program_version);
   attribute_string(file, "git_commit", metadata.git_commit);
   attribute_string(file, "state_hash", metadata.state_hash);
+  attribute_string(file, "run_id", metadata.run_id);
+  // double_double values are stored rounded to double: the engine's hash
+  // (over both halves) cannot be recomputed from them, this one can.
+  if (state.width == Width::double_double) attribute_string(file, "stored_state_hash", hex64(hash_state(state)));
   attribute_int(file, "dimension", dim);
   attribute_string(file, "lattice_width", width_name(state.width));
   attribute_int(file, "lattice_bits", is_floating(state.width) ? 0 : width_bits(state.width));
@@ -230,6 +245,27 @@ struct Reader {
     return value;
   }
 
+  // A string dataset (version 2 keeps the scene text in one).
+  std::string text_dataset(const char* name) const {
+    if (H5Lexists(file, name, H5P_DEFAULT) <= 0) fail(std::string("missing dataset ") + name);
+    Handle set(H5Dopen2(file, name, H5P_DEFAULT), H5Dclose);
+    if (set < 0) fail(std::string("cannot open dataset ") + name);
+    Handle type(H5Dget_type(set), H5Tclose);
+    Handle space(H5Dget_space(set), H5Sclose);
+    if (H5Tget_class(type) != H5T_STRING || H5Tis_variable_str(type) > 0 || H5Sget_simple_extent_npoints(space) != 1) {
+      fail(std::string("dataset ") + name + " is not a string");
+    }
+    const std::size_t size = H5Tget_size(type);
+    if (size > max_scene_bytes + 1) fail(std::string("dataset ") + name + " is longer than a scene may be");
+    std::string value(size, '\0');
+    Handle memory(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(memory, size);
+    H5Tset_strpad(memory, H5T_STR_NULLPAD);
+    if (H5Dread(set, memory, H5S_ALL, H5S_ALL, H5P_DEFAULT, value.data()) < 0) fail(std::string("cannot read dataset ") + name);
+    while (!value.empty() && value.back() == '\0') value.pop_back();
+    return value;
+  }
+
   template <class T>
   void numbers(const char* name, hid_t memory_type, T* out, hsize_t count) const {
     if (!has_attribute(name)) fail(std::string("missing attribute ") + name);
@@ -312,19 +348,21 @@ Snapshot read_snapshot(const std::string& path) {
   Reader reader{path, file};
   if (reader.text("format") != "revsph-snapshot") reader.fail("not a revsph snapshot (format attribute)");
   const long long version = reader.integer("format_version");
-  if (version != snapshot_format_version) {
-    reader.fail("snapshot format version " + std::to_string(version) + ", this program reads " + std::to_string(snapshot_format_version));
+  if (version != 1 && version != snapshot_format_version) {
+    reader.fail("snapshot format version " + std::to_string(version) + ", this program reads 1 to " + std::to_string(snapshot_format_version));
   }
   Snapshot snapshot;
   SnapshotMetadata& meta = snapshot.metadata;
   StateRecord& state = snapshot.state;
   meta.case_name = reader.text("case");
   meta.scene_source = reader.text("scene_source");
-  meta.scene_toml = reader.text("scene_toml");
+  // Version 1 kept the scene text in an attribute (at most 64 KiB).
+  meta.scene_toml = version == 1 ? reader.text("scene_toml") : reader.text_dataset("scene_toml");
   meta.scene_overrides = reader.text("scene_overrides");
   meta.program_version = reader.text("program_version");
   meta.git_commit = reader.text("git_commit");
   meta.state_hash = reader.text("state_hash");
+  if (reader.has_attribute("run_id")) meta.run_id = reader.text("run_id");
   meta.time = reader.real("time");
   meta.dt = reader.real("dt");
   reader.numbers("box_lower", H5T_NATIVE_DOUBLE, meta.box_lower.data(), 3);
@@ -397,7 +435,15 @@ Snapshot read_snapshot(const std::string& path) {
     if (state.id[i] != static_cast<std::int64_t>(i)) reader.fail("particle ids are not 0..N-1 in order");
   }
   const std::string recomputed = hex64(hash_state(state));
-  if (recomputed != meta.state_hash) {
+  if (state.width == Width::double_double) {
+    if (!reader.has_attribute("stored_state_hash")) {
+      reader.fail("double_double snapshot without stored_state_hash: its data cannot be verified");
+    }
+    const std::string stored = reader.text("stored_state_hash");
+    if (recomputed != stored) {
+      reader.fail("state hash " + recomputed + " of the data read differs from the recorded " + stored + " (corrupted file)");
+    }
+  } else if (recomputed != meta.state_hash) {
     reader.fail("state hash " + recomputed + " of the data read differs from the recorded " + meta.state_hash + " (corrupted file)");
   }
   return snapshot;

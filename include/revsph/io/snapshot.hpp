@@ -9,7 +9,9 @@
 
 namespace revsph {
 
-constexpr int snapshot_format_version = 1;
+// Version 2 keeps the scene text in a dataset; version 1 files (the text
+// in an attribute) are read too.
+constexpr int snapshot_format_version = 2;
 
 struct SnapshotMetadata {
   std::string case_name;
@@ -19,6 +21,7 @@ struct SnapshotMetadata {
   std::string program_version;
   std::string git_commit;
   std::string state_hash;      // hex, as `revsph run --json` prints it
+  std::string run_id;          // the run's identity, kept by its restarts ("" when unknown)
   double time = 0;             // s
   double dt = 0;               // s
   Vector3 box_lower{0, 0, 0};  // m
