@@ -42,6 +42,10 @@ Session open_session(const CommonOptions& common, bool with_output) {
   if (!common.restart.empty()) {
     if (!common.case_path.empty()) throw InputError(common.restart + ": give either a scene file or --restart, not both");
     snapshot = read_snapshot(common.restart);
+    if (snapshot.state.width == Width::double_double) {
+      throw InputError(common.restart + ": a double_double snapshot keeps each value rounded to double, so a restart "
+                       "could not continue the run exactly; run from the scene's start (revsph diff reads it)");
+    }
     // The snapshot's own scene, its overrides, then any new ones.
     std::vector<std::string> overrides = lines_of(snapshot.metadata.scene_overrides);
     overrides.insert(overrides.end(), common.overrides.begin(), common.overrides.end());
@@ -71,7 +75,7 @@ Session open_session(const CommonOptions& common, bool with_output) {
     else directory = "revsph-output/" + session.scene.name;
     if (directory.empty()) directory = ".";
   }
-  session.output = std::make_unique<RunOutput>(session.scene, directory);
+  session.output = std::make_unique<RunOutput>(session.scene, directory, session.restarted ? &snapshot : nullptr);
   return session;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <stdexcept>
 
@@ -15,12 +16,43 @@ long long snapshot_interval(const Scene& scene, double dt, long long total) {
   return std::max(1LL, total / 10);
 }
 
-RunOutput::RunOutput(const Scene& scene, std::string directory) : scene_(scene), directory_(std::move(directory)) {
+namespace {
+
+// A run from the scene's start is named by its scene text and --set
+// arguments (FNV-1a 64): reruns of the same scene are the same trajectory,
+// so their snapshots may share a series; any other run's may not.
+std::string new_run_id(const Scene& scene) {
+  std::uint64_t hash = 1469598103934665603ull;
+  auto mix = [&](const std::string& text) {
+    for (unsigned char c : text) {
+      hash ^= c;
+      hash *= 1099511628211ull;
+    }
+    hash ^= 0xff; // separator
+    hash *= 1099511628211ull;
+  };
+  mix(scene.source_text);
+  for (const auto& assignment : scene.overrides) mix(assignment);
+  return hex64(hash);
+}
+
+std::string timeseries_path(const std::string& directory, const Scene& scene) {
+  return (std::filesystem::path(directory) / (scene.name + "_timeseries.csv")).string();
+}
+
+} // namespace
+
+RunOutput::RunOutput(const Scene& scene, std::string directory, const Snapshot* restart)
+    : scene_(scene), directory_(std::move(directory)) {
+  run_id_ = restart && !restart->metadata.run_id.empty() ? restart->metadata.run_id : new_run_id(scene_);
   if (!enabled()) return;
   std::error_code error;
   std::filesystem::create_directories(directory_, error);
   if (error) throw std::runtime_error(directory_ + ": cannot create the output folder: " + error.message());
-  // A continued run extends the series already in the folder.
+  if (!restart || restart->metadata.run_id.empty()) return; // a series of its own
+  // A restart extends its own run's chain: the snapshots in the folder with
+  // its run_id, up to the restart point. Other runs' files are not listed.
+  const long long start = restart->state.steps;
   const std::string prefix = scene_.name + "_";
   std::vector<std::filesystem::path> existing;
   for (const auto& entry : std::filesystem::directory_iterator(directory_)) {
@@ -31,10 +63,22 @@ RunOutput::RunOutput(const Scene& scene, std::string directory) : scene_(scene),
   for (const auto& path : existing) {
     try {
       Snapshot old = read_snapshot(path.string());
+      if (old.metadata.run_id != run_id_ || old.state.steps > start) continue;
       series_.push_back({path.filename().string(), old.state.steps, old.metadata.time, old.state.size()});
     } catch (const InputError&) {
       // Not readable: left out of the series, never overwritten by name.
     }
+  }
+  if (series_.empty()) return;
+  // The chain is here: its time series continues.
+  std::ifstream csv(timeseries_path(directory_, scene_));
+  std::string line;
+  if (!std::getline(csv, line)) return; // header
+  while (std::getline(csv, line)) {
+    char* end = nullptr;
+    const long long step = std::strtoll(line.c_str(), &end, 10);
+    if (end == line.c_str() || *end != ',') continue;
+    if (step < start) rows_.push_back(line);
   }
 }
 
@@ -47,6 +91,7 @@ SnapshotMetadata RunOutput::metadata(Engine& engine) const {
   meta.program_version = REVSPH_VERSION;
   meta.git_commit = REVSPH_GIT_COMMIT;
   meta.state_hash = hex64(engine.state_hash());
+  meta.run_id = run_id_;
   meta.time = engine.time();
   meta.dt = engine.info().dt;
   meta.box_lower = scene_.box_lower();
@@ -90,7 +135,7 @@ void RunOutput::write_timeseries() const {
       "step,time_s,direction,kinetic_J,internal_J,gravitational_J,wall_J,total_J,max_speed_m_per_s,"
       "momentum_x_lattice,momentum_y_lattice,momentum_z_lattice,reversal_error_lattice,wave_mode_m_per_s\n";
   for (const auto& row : rows_) text += row + "\n";
-  write_file_atomically((std::filesystem::path(directory_) / (scene_.name + "_timeseries.csv")).string(), text);
+  write_file_atomically(timeseries_path(directory_, scene_), text);
 }
 
 void RunOutput::write_series() const {

@@ -24,8 +24,14 @@ struct SeriesEntry {
 
 class RunOutput {
 public:
-  // directory empty: output disabled (nothing is written).
-  RunOutput(const Scene& scene, std::string directory);
+  // directory empty: output disabled (nothing is written). `restart`: the
+  // snapshot the run continues from (nullptr for a run from the scene's
+  // start). The XDMF series holds exactly this run's chain: a fresh run's
+  // own snapshots; a restart's also the snapshots of the same run (its
+  // run_id) in the folder up to the restart point. A restart into a folder
+  // that holds its chain keeps the time-series rows before the restart
+  // point and appends its own.
+  RunOutput(const Scene& scene, std::string directory, const Snapshot* restart = nullptr);
 
   bool enabled() const { return !directory_.empty(); }
   const std::string& directory() const { return directory_; }
@@ -52,6 +58,7 @@ private:
 
   const Scene& scene_;
   std::string directory_;
+  std::string run_id_;
   std::vector<SeriesEntry> series_;
   std::vector<std::string> rows_;
   std::string last_snapshot_;
