@@ -152,14 +152,20 @@ bool drive(Session& session, long long steps, const std::string& label, long lon
   return !engine.stop_requested();
 }
 
-// Writes the checkpoint after a stop signal and prints how to resume.
-int interrupted(Session& session, long long remaining, const std::string& what) {
+// Writes the checkpoint after a stop signal and prints how to resume (a
+// roundtrip cannot be resumed: it compares with its start, held in memory).
+int interrupted(Session& session, long long remaining, const std::string& what, bool roundtrip = false) {
   std::string checkpoint = session.output->snapshot(*session.engine, "checkpoint");
   session.output->finish(*session.engine);
   const int signal = stop_signal();
   std::fprintf(stderr, "revsph: interrupted by %s at step %lld (t = %.6g s)%s\n", signal == SIGTERM ? "SIGTERM" : "SIGINT",
                session.engine->steps_done(), session.engine->time(), what.c_str());
-  if (!checkpoint.empty()) {
+  if (!checkpoint.empty() && roundtrip) {
+    std::fprintf(stderr,
+                 "revsph: checkpoint %s; a roundtrip cannot be resumed (it compares the end with its start state, "
+                 "which only the interrupted process held): run the roundtrip again from its start\n",
+                 checkpoint.c_str());
+  } else if (!checkpoint.empty()) {
     std::fprintf(stderr, "revsph: checkpoint %s; resume with: %s\n", checkpoint.c_str(),
                  resume_command(checkpoint, remaining, session.output->directory()).c_str());
   } else {
@@ -327,7 +333,7 @@ int command_roundtrip(const CommonOptions& common, const RunOptions& options) {
       if (backward_first) engine.flip_momenta();
       bool complete = drive(session, steps, backward_first ? "backward" : "forward", snapshot_every, sample_every, &reversal, timing);
       if (backward_first) engine.flip_momenta();
-      if (!complete) return interrupted(session, 0, " during a roundtrip (the checkpoint is a plain state)");
+      if (!complete) return interrupted(session, 0, " during a roundtrip (the checkpoint is a plain state)", true);
       max_speed_first = engine.max_speed();
       hash_turn = hex64(engine.state_hash());
       energy_turn = engine.energy();
@@ -339,7 +345,7 @@ int command_roundtrip(const CommonOptions& common, const RunOptions& options) {
       if (!backward_first) engine.flip_momenta();
       complete = drive(session, steps, backward_first ? "forward" : "backward", snapshot_every, sample_every, &reversal, timing);
       if (!backward_first) engine.flip_momenta();
-      if (!complete) return interrupted(session, 0, " during a roundtrip (the checkpoint is a plain state)");
+      if (!complete) return interrupted(session, 0, " during a roundtrip (the checkpoint is a plain state)", true);
     } catch (const RunFailure& failure) {
       return failed(session, failure, common.json);
     }
@@ -362,9 +368,18 @@ int command_roundtrip(const CommonOptions& common, const RunOptions& options) {
                   static_cast<long long>(engine.info().fluid_particles + engine.info().wall_particles));
     } else {
       const bool lattice = !is_floating(engine.info().lattice.width);
-      std::printf("NOT exact: %lld particles differ, largest difference %s%s, %.3g m in position\n",
-                  static_cast<long long>(comparison.particles_differing), comparison.max_lattice_difference.c_str(),
-                  lattice ? " (lattice units)" : "", comparison.max_position_difference);
+      if (lattice) {
+        std::printf("NOT exact: %lld particles differ, largest difference %s (lattice units), %.3g m in position\n",
+                    static_cast<long long>(comparison.particles_differing), comparison.max_lattice_difference.c_str(),
+                    comparison.max_position_difference);
+      } else if (comparison.max_position_difference > 0) {
+        // Floating point: every digit, so a difference in the last bits is not printed as 0.
+        std::printf("NOT exact: %lld particles differ, largest difference %.17g m in position\n",
+                    static_cast<long long>(comparison.particles_differing), comparison.max_position_difference);
+      } else {
+        std::printf("NOT exact: %lld particles differ, in momentum only (every position is back to the last bit of a double)\n",
+                    static_cast<long long>(comparison.particles_differing));
+      }
     }
     for (const auto& term : engine.info().irreversible_terms) std::printf("irreversible: %s\n", term.c_str());
     print_outputs(session, picture);
@@ -436,6 +451,12 @@ int command_info(const CommonOptions& common) {
     }
     for (const auto& term : info.terms) std::printf("term: %s\n", term.c_str());
     for (const auto& note : info.setup_steps) std::printf("setup before t = 0 (not part of the run): %s\n", note.c_str());
+    if (info.lattice.width == Width::float64) {
+      std::printf("bit-for-bit: no: lattice.width = \"double\" sums in floating point, so its results depend on the "
+                  "thread count and restarts and roundtrips are not exact\n");
+    } else if (info.lattice.width == Width::double_double) {
+      std::printf("bit-for-bit: no restart: double_double snapshots keep each value rounded to double\n");
+    }
     if (info.irreversible_terms.empty()) {
       std::printf("reversible: yes (every kick depends on positions only, every drift is odd in momentum)\n");
     } else {
@@ -501,9 +522,15 @@ int command_diff(const std::string& first, const std::string& second, bool json_
     if (lattice) {
       largest_text = decimal(largest);
     } else {
-      largest_text = std::to_string(largest_real) + " m";
+      char text[64];
+      std::snprintf(text, sizeof text, "%.17g m", largest_real);
+      largest_text = text;
     }
-    if (differing == 0) {
+    if (differing == 0 && a.state.width == Width::double_double) {
+      std::printf("identical: %zu particles, every value equal as stored (double_double snapshots keep each value rounded "
+                  "to double; state hashes %s and %s are over the full values)\n",
+                  a.state.size(), a.metadata.state_hash.c_str(), b.metadata.state_hash.c_str());
+    } else if (differing == 0) {
       std::printf("identical: %zu particles, every integer equal (state hash %s)\n", a.state.size(), a.metadata.state_hash.c_str());
     } else {
       std::printf("differ: %lld of %zu particles, largest difference %s%s\n", differing, a.state.size(), largest_text.c_str(),
