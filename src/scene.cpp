@@ -275,6 +275,18 @@ Scene read_scene(const toml::table& document, const std::string& source) {
     scene.eos.sound_speed = material.number("sound_speed", 0.0);
     check_positive(material, "sound_speed", scene.eos.sound_speed);
   }
+  // Documented keys of another equation of state: said so, not "unknown".
+  for (const char* key : {"gamma", "pressure"}) {
+    if (scene.eos.type != EosType::ideal_gas && material.has(key)) material.fail(key, "only for eos = \"ideal_gas\"");
+  }
+  for (const char* key : {"gas_constant", "reference_pressure", "background_pressure_fraction"}) {
+    if (scene.eos.type == EosType::liquid && material.has(key)) {
+      material.fail(key, "only for the gas equations of state (eos = \"ideal_gas\" or \"isothermal\")");
+    }
+  }
+  if (scene.eos.type == EosType::ideal_gas && material.has("sound_speed")) {
+    material.fail("sound_speed", "not for eos = \"ideal_gas\" (its sound speed is sqrt(gamma P / rho))");
+  }
   material.reject_unknown_keys();
 
   SectionReader gravity = section("gravity");

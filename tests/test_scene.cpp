@@ -2,6 +2,10 @@
 
 #include <doctest/doctest.h>
 #include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <toml++/toml.h>
 
 using namespace revsph;
 
@@ -183,6 +187,119 @@ TEST_CASE("a forced width too narrow for the scene is refused naming the bits ne
     CHECK(message.find("bits") != std::string::npos);
     CHECK(message.find("more than int32 holds (32 bits)") != std::string::npos);
   }
+}
+
+namespace {
+
+struct DocumentedKey {
+  std::string section, key, value; // value: TOML text, the documented default when it is a literal
+};
+
+// The keys docs/scene-format.md documents, with the section its heading
+// (or a "section.key" name) gives them.
+std::vector<DocumentedKey> documented_keys() {
+  std::ifstream in(std::string(REVSPH_CASES_DIR) + "/../docs/scene-format.md");
+  REQUIRE(in);
+  std::vector<DocumentedKey> keys;
+  std::string section;
+  const std::regex heading(R"(^## \[\[?([a-z_]+)\]?\])");
+  const std::regex row(R"(^\| `([a-z_.]+)` \| ([^|]*)\|)");
+  const std::regex literal(R"(^`([^`]*)` *$)");
+  for (std::string line; std::getline(in, line);) {
+    std::smatch match;
+    if (std::regex_search(line, match, heading)) {
+      section = match[1];
+    } else if (line.rfind("## ", 0) == 0) {
+      section.clear();
+    } else if (!section.empty() && std::regex_search(line, match, row)) {
+      DocumentedKey entry{section, match[1], "1"};
+      if (auto dot = entry.key.find('.'); dot != std::string::npos) {
+        entry.section = entry.key.substr(0, dot);
+        entry.key = entry.key.substr(dot + 1);
+      }
+      std::string fallback = match[2];
+      fallback.erase(fallback.find_last_not_of(' ') + 1);
+      std::smatch value;
+      if (std::regex_search(fallback, value, literal)) {
+        try {
+          toml::parse("v = " + value[1].str());
+          entry.value = value[1];
+        } catch (const toml::parse_error&) {
+        }
+      }
+      keys.push_back(entry);
+    }
+  }
+  return keys;
+}
+
+// `text` with section.key = value set (in the first [[fluid]] block for fluid).
+std::string with_key(const std::string& text, const DocumentedKey& entry) {
+  toml::table document = toml::parse(text);
+  toml::table value = toml::parse("v = " + entry.value);
+  toml::table* table = nullptr;
+  if (entry.section == "fluid") {
+    table = document["fluid"].as_array()->get(0)->as_table();
+  } else {
+    if (!document.contains(entry.section)) document.insert(entry.section, toml::table{});
+    table = document[entry.section].as_table();
+  }
+  table->insert_or_assign(entry.key, *value.get("v"));
+  std::ostringstream out;
+  out << document;
+  return out.str();
+}
+
+std::string read_case(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+} // namespace
+
+TEST_CASE("every key docs/scene-format.md documents is known to the parser in the section the doc names") {
+  const std::vector<DocumentedKey> keys = documented_keys();
+  CHECK(keys.size() > 50);
+  // Bases: every scene in cases/, and each equation of state.
+  std::vector<std::string> bases;
+  for (const auto& entry : std::filesystem::directory_iterator(REVSPH_CASES_DIR)) {
+    if (entry.path().extension() == ".toml") bases.push_back(read_case(entry.path()));
+  }
+  bases.push_back(replace(good, "eos = \"liquid\"", "eos = \"isothermal\""));
+  bases.push_back(replace(replace(good, "eos = \"liquid\"", "eos = \"ideal_gas\""), "sound_speed = 10.0", "pressure = 1e5"));
+  int accepted = 0;
+  for (const auto& entry : keys) {
+    for (std::size_t b = 0; b < bases.size(); ++b) {
+      const std::string message = error_of(with_key(bases[b], entry));
+      const std::string unknown = entry.section + "." + entry.key + ": unknown key";
+      if (message.find(unknown) != std::string::npos || message.find(entry.section + ": unknown section") != std::string::npos) {
+        FAIL_CHECK(entry.section << "." << entry.key << " = " << entry.value << " in base " << b << ": " << message);
+      }
+      accepted += message.empty();
+    }
+  }
+  CHECK(accepted > 100); // most documented defaults are also valid values
+  // Control: an undocumented key is refused by the same check.
+  const std::string made_up = error_of(with_key(good, {"material", "no_such_key", "1"}));
+  CHECK(made_up.find("material.no_such_key: unknown key") != std::string::npos);
+}
+
+TEST_CASE("an isothermal gas takes material.sound_speed and runs reversibly") {
+  const std::string text = replace(replace(good, "eos = \"liquid\"", "eos = \"isothermal\""), "sound_speed = 10.0",
+                                   "sound_speed = 10.0\ndensity = 1.0");
+  const Scene scene = parse_scene_text(text, "isothermal.toml", {});
+  CHECK(scene.eos.type == EosType::isothermal);
+  CHECK(scene.eos.sound_speed == 10.0);
+  auto engine = make_engine(scene);
+  const CompareReport report = testing::roundtrip(*engine, 10);
+  CHECK(report.exact);
+  CHECK(engine->steps_done() == 20);
+  CHECK(engine->max_speed_seen() > 0); // it moved: the pressure c^2 rho pushed it
+  CHECK(std::isfinite(engine->energy().total()));
+  // Control: without it the isothermal gas is refused, naming the key.
+  CHECK(error_of(replace(text, "sound_speed = 10.0\n", "")).find("material.sound_speed: must be positive") != std::string::npos);
+  // Keys of another equation of state are named as such.
+  CHECK(error_of(text, {"material.gamma=1.4"}).find("material.gamma: only for eos = \"ideal_gas\"") != std::string::npos);
 }
 
 } // TEST_SUITE
