@@ -122,5 +122,105 @@ refused case_comment_only 'comment.toml: the scene is empty' info comment.toml
 rmdir folder.toml
 rm -f empty.toml comment.toml
 
+# ---- a run and three restarts into one folder: one time series, one chain ----
+# A different run's snapshots (another spacing) are in the folder first.
+"$revsph" run "$scene" --steps 50 --out chain --set particles.spacing=0.05 --set output.every_steps=5 > /dev/null 2>&1
+"$revsph" run "$scene" --steps 100 --out chain --set output.every_steps=10 --json > leg0.json 2>/dev/null
+for leg in 1 2 3; do
+  "$revsph" run --restart "$(field leg$((leg - 1)).json last_snapshot)" --steps 100 --json > leg$leg.json 2>/dev/null
+done
+"$revsph" run "$scene" --steps 400 --out straight --set output.every_steps=10 --json > straight.json 2>/dev/null
+check "chain: the last leg ends where the straight run does" [ "$(field leg3.json state_hash)" = "$(field straight.json state_hash)" ]
+python3 - chain/dam_break_coarse_timeseries.csv straight/dam_break_coarse_timeseries.csv > chain_csv.txt <<'PY'
+import csv, sys
+chain = list(csv.reader(open(sys.argv[1])))
+straight = list(csv.reader(open(sys.argv[2])))
+steps = [int(r[0]) for r in chain[1:]]
+print("rows", len(steps), "first", steps[0], "last", steps[-1])
+assert chain[0] == straight[0], "header"
+assert steps == list(range(401)), "every step 0..400 once, in order"
+by_step = {int(r[0]): r for r in chain[1:]}
+shared = [r for r in straight[1:] if int(r[0]) in by_step]
+assert len(shared) > 100
+# Steps, times, directions and momenta are exact; energies are float sums
+# in the engine's slot order, which a restart changes: equal to 1e-12.
+for r in shared:
+    c = by_step[int(r[0])]
+    assert c[:3] == r[:3] and c[9:12] == r[9:12], (c, r)
+    assert all(abs(float(x) - float(y)) <= 1e-12 * max(1.0, abs(float(y))) for x, y in zip(c[3:9], r[3:9])), (c, r)
+print("ok")
+PY
+code=$?
+cat chain_csv.txt
+check "chain: one time series with every step's row, equal to the straight run's" [ $code -eq 0 ]
+python3 - chain/dam_break_coarse.xmf > chain_xmf.txt <<'PY'
+import re, sys
+text = open(sys.argv[1]).read()
+steps = [int(s) for s in re.findall(r'Grid Name="step (\d+)"', text)]
+files = sorted(set(re.findall(r'>(dam_break_coarse_\d+\.h5):/fields/x<', text)))
+print("steps", steps)
+assert steps == list(range(0, 401, 10)), "exactly the chain's snapshots"
+assert files == ["dam_break_coarse_%09d.h5" % s for s in range(0, 401, 10)]
+print("ok")
+PY
+code=$?
+cat chain_xmf.txt
+check "chain: the XDMF series is exactly the chain (no stale snapshot of the other run)" [ $code -eq 0 ]
+check "chain: the other run's snapshots are still on disk (not listed, not removed)" [ -s chain/dam_break_coarse_000000005.h5 ]
+rm -rf chain straight leg*.json straight.json chain_csv.txt chain_xmf.txt
+
+# ---- a scene file over 64 KiB is snapshotted, and restarts from its own text ----
+cp "$scene" long.toml
+for i in $(seq 1000); do echo "# a long comment line, number $i, to take the scene file past 64 KiB of text ......" >> long.toml; done
+check "long scene: the file is over 64 KiB" [ "$(stat -c %s long.toml)" -gt 65536 ]
+"$revsph" run long.toml --steps 20 --out long --json > long.json 2> long.err
+check "long scene: run succeeds" [ $? -eq 0 ]
+"$revsph" run --restart "$(field long.json last_snapshot)" --steps 10 --out long_more --json > long_more.json 2>/dev/null
+check "long scene: restart from its snapshot succeeds" [ $? -eq 0 ]
+"$revsph" run "$scene" --steps 30 --no-output --json > long_straight.json 2>/dev/null
+check "long scene: the restart continues the same run" [ "$(field long_more.json state_hash)" = "$(field long_straight.json state_hash)" ]
+head -c 17000000 /dev/zero | tr '\0' '#' > huge_comment.toml
+refused scene_over_cap 'huge_comment.toml: the scene holds 17000000 bytes; at most 16777216' info huge_comment.toml
+rm -rf long long_more long.toml long*.json long.err huge_comment.toml
+
+# ---- double_double: snapshots read back by diff, refused as a restart ----
+"$revsph" run "$scene" --steps 10 --out dd --set lattice.width=double_double --json > dd.json 2>/dev/null
+dd_last=$(field dd.json last_snapshot)
+"$revsph" diff "$dd_last" "$dd_last" > dd_diff.txt 2> dd_diff.err
+check "double_double: diff of a snapshot with itself: identical, exit 0" [ $? -eq 0 ] && grep -q "^identical: " dd_diff.txt
+"$revsph" diff dd/dam_break_coarse_000000000.h5 "$dd_last" > dd_diff2.txt 2>&1
+check "double_double: diff of two states: exit 1, a non-zero difference with every digit" [ $? -eq 1 ] && grep -Eq "largest difference [0-9]\.[0-9]{10,}e-[0-9]+ m|largest difference 0\.[0-9]{6,}[1-9][0-9]* m" dd_diff2.txt
+cat dd_diff2.txt
+refused dd_restart 'a double_double snapshot keeps each value rounded to double, so a restart could not continue the run exactly' run --restart "$dd_last" --steps 5 --out dd_more
+rm -rf dd dd.json dd_diff*.txt dd_diff.err
+
+# A double_double roundtrip's difference is printed with every digit (never "0 m").
+"$revsph" roundtrip "$scene" --steps 300 --no-output --set lattice.width=double_double > dd_roundtrip.txt 2>/dev/null
+grep "NOT exact" dd_roundtrip.txt
+check "double_double roundtrip: the difference with 17 digits, or said to be in momentum only" \
+  grep -Eq "^NOT exact: [0-9]+ particles differ, (largest difference [1-9]\.[0-9]{12,}e-[0-9]+ m in position|in momentum only)" dd_roundtrip.txt
+rm -f dd_roundtrip.txt
+
+# ---- lattice.width = "double" says it is not bit-for-bit ----
+"$revsph" info "$scene" --set lattice.width=double > double_info.txt
+check "double: info says it is neither thread-independent nor restart-exact" grep -q "^bit-for-bit: no: .*depend on the thread count and restarts and roundtrips are not exact" double_info.txt
+"$revsph" info "$scene" > lattice_info.txt
+check "double: control, the integer lattice makes no such statement" [ "$(grep -c '^bit-for-bit: no' lattice_info.txt)" -eq 0 ]
+rm -f double_info.txt lattice_info.txt
+
+# ---- a roundtrip stopped by SIGTERM says it cannot be resumed ----
+"$revsph" roundtrip "$scene" --steps 200000 --out stopped > stopped.out 2> stopped.err &
+pid=$!
+sleep 2
+kill -TERM $pid
+wait $pid
+code=$?
+cat stopped.err | grep -v "^\s*$" | tail -2
+check "roundtrip SIGTERM: exit 143" [ $code -eq 143 ]
+check "roundtrip SIGTERM: no resume command with --steps 0" [ "$(grep -c -- '--steps 0' stopped.err)" -eq 0 ]
+check "roundtrip SIGTERM: says it cannot be resumed and why" grep -q "a roundtrip cannot be resumed (it compares the end with its start state" stopped.err
+check "roundtrip SIGTERM: the checkpoint is written and readable" "$revsph" diff "$(ls stopped/*_checkpoint.h5)" "$(ls stopped/*_checkpoint.h5)"
+rm -rf stopped stopped.out stopped.err
+
 echo "cli_bad_days: $failures failures"
 [ "$failures" -eq 0 ]

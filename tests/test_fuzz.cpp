@@ -2,6 +2,7 @@
 // refused with a one-line InputError; nothing crashes, hangs or throws
 // anything else.
 #include "helpers.hpp"
+#include "revsph/footprint.hpp"
 
 #include <doctest/doctest.h>
 #include <filesystem>
@@ -86,6 +87,70 @@ TEST_CASE("mutated scene files parse or are refused with one line, never anythin
   MESSAGE("4000 mutants: " << parsed << " parsed, " << refused << " refused");
   CHECK(refused > 1000);
   CHECK(parsed > 100);
+}
+
+TEST_CASE("the corpus of bad inputs a user met is refused with one line naming where") {
+  std::ifstream in(std::string(REVSPH_CASES_DIR) + "/dam_break_coarse.toml");
+  const std::string base{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  struct Bad {
+    std::string text;
+    std::vector<std::string> overrides;
+    std::string where; // the message starts with it
+    std::string what;  // and contains this
+  };
+  auto name = [&](const std::string& value) {
+    std::string text = base;
+    const auto at = text.find("name = \"dam_break_coarse\"");
+    REQUIRE(at != std::string::npos);
+    return text.replace(at, std::string("name = \"dam_break_coarse\"").size(), "name = " + value);
+  };
+  const std::vector<Bad> corpus = {
+      {name("\"/tmp/absolute\""), {}, "mutant.toml:", "scene.name: must be a plain file-name stem"},
+      {name("\"../../up\""), {}, "mutant.toml:", "scene.name: must be a plain file-name stem"},
+      {name("\"\""), {}, "mutant.toml:", "scene.name: must be a plain file-name stem"},
+      {name("\".hidden\""), {}, "mutant.toml:", "scene.name: must be a plain file-name stem"},
+      {name("\"new\\nline\""), {}, "mutant.toml:", "scene.name: must be a plain file-name stem"},
+      {name("\"nul\\u0000byte\""), {}, "mutant.toml:", "scene.name: must be a plain file-name stem"},
+      {name("\"" + std::string(101, 'n') + "\""), {}, "mutant.toml:", "scene.name: must be a plain file-name stem"},
+      {base, {"scene.name=a/b"}, "--set scene.name=a/b", "scene.name: must be a plain file-name stem"},
+      {base, {"time.steps=5\nfoo = 1"}, "--set time.steps=5\\nfoo = 1", "a --set value must be one line"},
+      {base, {"time.steps=5\rfoo = 1"}, "--set time.steps=5?foo = 1", "a --set value must be one line"},
+      {base, {"a.b.c=1"}, "--set a.b.c=1", "expected section.key=value"},
+      {base, {"nosuch.key=1"}, "--set nosuch.key=1", "nosuch: unknown section"},
+      {base, {"kernel.type=bogus"}, "--set kernel.type=bogus", "kernel.type: unknown kernel"},
+      {base, {"material.gamma=1.4"}, "--set material.gamma=1.4", "material.gamma: only for eos = \"ideal_gas\""},
+      {"", {}, "mutant.toml", "the scene is empty"},
+      {"# only a comment\n\n", {}, "mutant.toml", "the scene is empty"},
+      {std::string(max_scene_bytes + 1, '#'), {}, "mutant.toml", "the scene holds"},
+  };
+  for (std::size_t i = 0; i < corpus.size(); ++i) {
+    CAPTURE(i);
+    std::string message;
+    try {
+      parse_scene_text(corpus[i].text, "mutant.toml", corpus[i].overrides);
+    } catch (const InputError& error) {
+      message = error.what();
+    }
+    CAPTURE(message);
+    CHECK(message.rfind(corpus[i].where, 0) == 0);
+    CHECK(message.find(corpus[i].what) != std::string::npos);
+    CHECK(message.find('\n') == std::string::npos);
+  }
+  // Scenes that parse but cannot fit: refused by the estimate, one line.
+  for (const char* assignment : {"particles.spacing=0.000003", "domain.size=[1e12, 3.0]"}) {
+    CAPTURE(assignment);
+    const Scene scene = parse_scene_text(base, "mutant.toml", {assignment});
+    std::string message;
+    try {
+      check_footprint(scene);
+    } catch (const InputError& error) {
+      message = error.what();
+    }
+    CHECK(message.rfind("mutant.toml: the scene needs ", 0) == 0);
+    CHECK(message.find('\n') == std::string::npos);
+  }
+  // Control: the base scene itself parses and fits.
+  CHECK_NOTHROW(check_footprint(parse_scene_text(base, "mutant.toml", {})));
 }
 
 } // TEST_SUITE
