@@ -222,7 +222,7 @@ std::vector<DocumentedKey> documented_keys() {
       std::smatch value;
       if (std::regex_search(fallback, value, literal)) {
         try {
-          toml::parse("v = " + value[1].str());
+          (void)toml::parse("v = " + value[1].str()); // throws when not a TOML value
           entry.value = value[1];
         } catch (const toml::parse_error&) {
         }
