@@ -13,14 +13,16 @@ add_executable(revsph_tests
   test_methods.cpp
   test_golden.cpp
   test_information_buffer.cpp
-  test_dissipation.cpp)
+  test_dissipation.cpp
+  test_footprint.cpp)
 target_link_libraries(revsph_tests PRIVATE revsph_core doctest::doctest)
+target_include_directories(revsph_tests PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(revsph_tests PRIVATE REVSPH_CASES_DIR="${CMAKE_SOURCE_DIR}/cases"
                                          REVSPH_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 # One ctest entry per doctest suite, so ctest's summary shows what failed and
 # the two cores run suites side by side.
-foreach(suite lattice kernels scene reversibility conservation snapshot fuzz atmosphere acoustic stability methods golden information_buffer dissipation)
+foreach(suite lattice kernels scene footprint reversibility conservation snapshot fuzz atmosphere acoustic stability methods golden information_buffer dissipation)
   add_test(NAME ${suite} COMMAND revsph_tests --test-suite=${suite})
   # ctest -j 2 runs two suites at once: one thread each, no oversubscription.
   # The thread-count test sets 1 and 2 threads itself.
@@ -39,3 +41,4 @@ add_test(NAME linear_theory COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/l
 # The w metric itself: exact linear w on displaced particle layers scores
 # exactly when the linear w is taken at the particles (docs/mountain-waves.md, section 3).
 add_test(NAME mountain_wave_metrics COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/mountain_waves.py --self-check)
+add_test(NAME cli_bad_days COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_days.sh $<TARGET_FILE:revsph> ${CMAKE_SOURCE_DIR}/cases)

@@ -1,5 +1,6 @@
 #include "session.hpp"
 
+#include "revsph/footprint.hpp"
 #include "revsph/io/snapshot.hpp"
 
 #include <csignal>
@@ -32,12 +33,19 @@ std::vector<std::string> lines_of(const std::string& text) {
 
 Session open_session(const CommonOptions& common, bool with_output) {
   Session session;
-  if (common.threads > 0) omp_set_num_threads(common.threads);
+  if (common.threads > 0) {
+    check_thread_stacks(common.threads);
+    omp_set_num_threads(common.threads);
+  }
   session.threads = omp_get_max_threads();
   Snapshot snapshot;
   if (!common.restart.empty()) {
     if (!common.case_path.empty()) throw InputError(common.restart + ": give either a scene file or --restart, not both");
     snapshot = read_snapshot(common.restart);
+    if (snapshot.state.width == Width::double_double) {
+      throw InputError(common.restart + ": a double_double snapshot keeps each value rounded to double, so a restart "
+                       "could not continue the run exactly; run from the scene's start (revsph diff reads it)");
+    }
     // The snapshot's own scene, its overrides, then any new ones.
     std::vector<std::string> overrides = lines_of(snapshot.metadata.scene_overrides);
     overrides.insert(overrides.end(), common.overrides.begin(), common.overrides.end());
@@ -49,6 +57,8 @@ Session open_session(const CommonOptions& common, bool with_output) {
   } else {
     session.scene = parse_scene_file(common.case_path, common.overrides);
   }
+  // Nothing of the scene's size is allocated before its estimate fits.
+  check_footprint(session.scene);
   session.engine = make_engine(session.scene);
   if (session.restarted) {
     try {
@@ -65,7 +75,7 @@ Session open_session(const CommonOptions& common, bool with_output) {
     else directory = "revsph-output/" + session.scene.name;
     if (directory.empty()) directory = ".";
   }
-  session.output = std::make_unique<RunOutput>(session.scene, directory);
+  session.output = std::make_unique<RunOutput>(session.scene, directory, session.restarted ? &snapshot : nullptr);
   return session;
 }
 
