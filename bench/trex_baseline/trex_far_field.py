@@ -1,0 +1,51 @@
+#!/usr/bin/python3
+"""Disturbance far from the ridge over a T-REX run, against linear theory
+rms w and rms (u - U) of the gas more than 120 km from the crest
+(where the linear start-up stays near 0.005 m/s), and rms w within 40 km,
+1-19 km up, for every fourth snapshot of a run folder; beside them the
+linear initial-value solution's rms w at the same times
+(tools/linear_transient.py). Crest, channel, U and sponge rate come from
+the scene stored in the run's snapshots.
+
+    PYTHONPATH=tools /usr/bin/python3 bench/trex_baseline/trex_far_field.py RUN_DIR [--every 4]
+"""
+import argparse
+import glob
+import os
+import sys
+
+import h5py
+import numpy as np
+
+from revsph_tools.linear_transient import Transient
+from revsph_tools.mountain_waves import read_snapshot, wrap
+from revsph_tools.snapshot_scene import scene_of
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("run")
+    p.add_argument("--every", type=int, default=4)
+    args = p.parse_args()
+    paths = sorted(glob.glob(os.path.join(args.run, "trex_baseline_0*.h5")))
+    with h5py.File(paths[0], "r") as f:
+        scene = scene_of(f)
+    crest, period, flow = scene["terrain"]["crest"], scene["domain"]["size"][0], scene["flow"]["velocity"]
+    linear = Transient(flow=flow, sponge_rate=scene.get("sponge", {}).get("rate", 0.005), crest=crest, period=period)
+    levels = (linear.z > 1000.0) & (linear.z < 19000.0)
+    far_x = crest + np.concatenate([np.linspace(-200000.0, -120000.0, 81), np.linspace(120000.0, 200000.0, 81)])
+    near_x = crest + np.linspace(-40000.0, 40000.0, 161)
+    print("t_h,rms_w_far,rms_u_far,rms_w_near,linear_rms_w_far,linear_rms_w_near (m/s)")
+    for path in paths[::args.every]:
+        x, v, _, time = read_snapshot(path)
+        dx, z = wrap(x[:, 0] - crest, period), x[:, 1]
+        height = (z > 1000.0) & (z < 19000.0)
+        far, near = height & (np.abs(dx) > 120000.0), height & (np.abs(dx) < 40000.0)
+        rms = lambda a: float(np.sqrt(np.mean(a ** 2)))
+        linear.advance(time, 5.0)
+        print(f"{time / 3600:.2f},{rms(v[far, 1]):.4f},{rms(v[far, 0] - flow):.4f},{rms(v[near, 1]):.4f},"
+              f"{rms(linear.w_field(far_x)[levels]):.4f},{rms(linear.w_field(near_x)[levels]):.4f}")
+
+
+if __name__ == "__main__":
+    main()
