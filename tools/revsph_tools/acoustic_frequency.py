@@ -2,7 +2,7 @@
 """Frequency of the standing sound wave of an acoustic_box run against
 linear acoustics, c = sqrt(gamma P / rho), f = c / L, and against the linear
 dispersion relation of the discrete SPH model on the same lattice
-(tools/sph_dispersion.py).
+(tools/revsph_tools/sph_dispersion.py).
 
     /usr/bin/python3 tools/acoustic_frequency.py RUN_FOLDER [--csv FILE] [--label TEXT]
 
