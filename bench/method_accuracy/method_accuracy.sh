@@ -124,23 +124,8 @@ for entry in "${scenes[@]}"; do
         walls+=("$($python -c 'import json,sys; d=json.loads(sys.argv[1]); print(d.get("wall_seconds", "nan"))' "$summary")")
       done
       last=$(ls "$dir"/*.h5 2>/dev/null | tail -1 || true)
-      $python - "$summary" "${walls[*]}" "$label" "$name" "$steps" "$dt" "$horizon" "${reference[$model]}" "$last" \
-        "${reference_error[$model]}" >> "$out" <<'PY'
-import json, statistics, subprocess, sys
-summary, walls, label, name, steps, dt, horizon, reference, last, reference_error = sys.argv[1:]
-d = json.loads(summary)
-wall = statistics.median(float(w) for w in walls.split())
-failed = d.get("failed", False) or not last
-if failed:
-    rms = peak = "nan"
-else:
-    errors = json.loads(subprocess.check_output([sys.executable, "tools/trajectory_error.py", last, reference, "--json"]))
-    rms, peak = f"{errors['rms']:.4e}", f"{errors['max']:.4e}"
-rate = int(d["particles"]) * int(steps) / wall if wall > 0 else float("nan")
-print(f"{label},{name.replace(',', ';')},{d['lattice']},{d['integrator']},{d['kernel']},{d['support_factor']},{d['density_method']},"
-      f"{steps},{float(dt):.6e},{horizon},{wall:.4f},{rate:.4g},{d.get('energy_change_max', float('nan')):.3e},{rms},{peak},"
-      f"{reference_error},{d['reversible']},{d['particles']}")
-PY
+      $python bench/method_accuracy/accuracy_row.py "$summary" "${walls[*]}" "$label" "$name" "$steps" "$dt" "$horizon" \
+        "${reference[$model]}" "$last" "${reference_error[$model]}" >> "$out"
       tail -1 "$out" >&2
     done
   done
