@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The atmosphere scenes end to end (issue 4), short versions:
+# The atmosphere scenes end to end, short versions:
 #  - atmosphere_rest holds its rest state: 1 h of free run below 1e-5 m/s
 #    (measured 5.4e-7 over 1 h and 9.0e-7 over 4 h with the density-matched
 #    start and beta = 0.995; the acceptance figure is 1e-4 over 4 h);

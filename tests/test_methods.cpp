@@ -1,4 +1,4 @@
-// Every method of the speed/accuracy comparison (issue 5): integrators,
+// Every method of the speed/accuracy comparison: integrators,
 // kernels and density methods come back exactly on the lattice; the
 // continuity density is a real second model, thread-independent and
 // restartable; the double-double reference is a sharper trajectory than double.

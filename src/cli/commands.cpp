@@ -67,6 +67,12 @@ void add_common_json(JsonObject& json, const Session& session) {
       .add("energy_check_every", session.scene.energy_check_every)
       .add("peak_rss_bytes", peak_rss_bytes())
       .add("reversible", info.irreversible_terms.empty());
+  const DissipationReport dissipation = session.engine->dissipation();
+  if (dissipation.buffered) {
+    json.add("buffer_bits_total", static_cast<long long>(dissipation.buffer_bits_total))
+        .add("buffer_bits_max_particle", static_cast<long long>(dissipation.buffer_bits_max_particle))
+        .add("damped_particle_steps", dissipation.damped_particle_steps);
+  }
 }
 
 struct Timing {
@@ -328,6 +334,7 @@ int command_roundtrip(const CommonOptions& common, const RunOptions& options) {
     Timing timing;
     std::string hash_turn, turn_snapshot, picture;
     EnergyReport energy_turn;
+    DissipationReport dissipation_turn;
     double max_speed_first = 0;
     try {
       if (backward_first) engine.flip_momenta();
@@ -337,6 +344,7 @@ int command_roundtrip(const CommonOptions& common, const RunOptions& options) {
       max_speed_first = engine.max_speed();
       hash_turn = hex64(engine.state_hash());
       energy_turn = engine.energy();
+      dissipation_turn = engine.dissipation();
       if (session.output->enabled()) {
         turn_snapshot = session.output->snapshot(engine, "turn");
         picture = session.output->picture(session.output->last_state());
@@ -364,8 +372,18 @@ int command_roundtrip(const CommonOptions& common, const RunOptions& options) {
     std::printf("state hash %s at start, %s at the turn, %s at the end\n", hash_initial.c_str(), hash_turn.c_str(),
                 hex64(engine.state_hash()).c_str());
     if (comparison.exact) {
-      std::printf("exact: every integer of the state is back (%lld particles)\n",
-                  static_cast<long long>(engine.info().fluid_particles + engine.info().wall_particles));
+      std::printf("exact: every integer of the state is back (%lld particles)%s\n",
+                  static_cast<long long>(engine.info().fluid_particles + engine.info().wall_particles),
+                  dissipation_turn.buffered ? ", the sponge's buffers empty again" : "");
+      if (dissipation_turn.buffered) {
+        std::printf("sponge buffers at the turn: %llu bits in all, at most %llu for one particle, %lld damped particle-steps\n",
+                    static_cast<unsigned long long>(dissipation_turn.buffer_bits_total),
+                    static_cast<unsigned long long>(dissipation_turn.buffer_bits_max_particle),
+                    dissipation_turn.damped_particle_steps);
+      }
+    } else if (comparison.particles_differing == 0) {
+      std::printf("NOT exact: every position and momentum is back, but %lld particles' sponge buffers differ\n",
+                  static_cast<long long>(comparison.buffers_differing));
     } else {
       const bool lattice = !is_floating(engine.info().lattice.width);
       if (lattice) {
@@ -405,6 +423,10 @@ int command_roundtrip(const CommonOptions& common, const RunOptions& options) {
           .add("particles_differing", static_cast<long long>(comparison.particles_differing))
           .add("max_lattice_diff", comparison.max_lattice_difference)
           .add("max_position_diff", comparison.max_position_difference)
+          .add("buffers_differing", static_cast<long long>(comparison.buffers_differing))
+          .add("buffer_bits_total_turn", static_cast<long long>(dissipation_turn.buffer_bits_total))
+          .add("buffer_bits_max_particle_turn", static_cast<long long>(dissipation_turn.buffer_bits_max_particle))
+          .add("damped_particle_steps_turn", dissipation_turn.damped_particle_steps)
           .add("turn_snapshot", turn_snapshot)
           .add("last_snapshot", end_snapshot)
           .add("picture", picture);
@@ -516,6 +538,13 @@ int command_diff(const std::string& first, const std::string& second, bool json_
           differs |= dq != 0 || dp != 0;
         }
       }
+      // The dissipation buffers are state too (one snapshot may have none).
+      const auto buffer_differs = [&](const std::vector<InformationBuffer>& x, const std::vector<InformationBuffer>& y) {
+        const InformationBuffer empty;
+        return !((i < x.size() ? x[i] : empty) == (i < y.size() ? y[i] : empty));
+      };
+      differs |= buffer_differs(a.state.sponge_buffer_x, b.state.sponge_buffer_x) ||
+                 buffer_differs(a.state.sponge_buffer_z, b.state.sponge_buffer_z);
       differing += differs;
     }
     std::string largest_text;

@@ -30,6 +30,11 @@ std::uint64_t hash_state(const StateRecord& state) {
       }
     }
   }
+  // The dissipation buffers after the particles, as the engine's hash takes them.
+  for (std::size_t i = 0; i < state.sponge_buffer_x.size(); ++i) {
+    state.sponge_buffer_x[i].mix_into(hash);
+    state.sponge_buffer_z[i].mix_into(hash);
+  }
   return hash.value();
 }
 
@@ -134,6 +139,28 @@ std::vector<T> rows_of(std::size_t rows, int columns, int used, Source&& source)
   return out;
 }
 
+// The reversible sponge's buffers, by id: each a little-endian byte string,
+// concatenated, with n + 1 offsets into the bytes.
+void write_buffers(hid_t group, const char* bytes_name, const char* offsets_name, const std::vector<InformationBuffer>& buffers) {
+  std::vector<std::uint8_t> bytes;
+  std::vector<std::uint64_t> offsets{0};
+  offsets.reserve(buffers.size() + 1);
+  for (const InformationBuffer& buffer : buffers) {
+    const std::vector<std::uint8_t> own = buffer.to_bytes();
+    bytes.insert(bytes.end(), own.begin(), own.end());
+    offsets.push_back(bytes.size());
+  }
+  dataset(group, bytes_name, H5T_NATIVE_UINT8, H5T_STD_U8LE, bytes, bytes.size(), 1, "little-endian unsigned integers");
+  dataset(group, offsets_name, H5T_NATIVE_UINT64, H5T_STD_U64LE, offsets, offsets.size(), 1, "byte offsets, n + 1");
+}
+
+void write_sponge_buffers(hid_t file, const StateRecord& state) {
+  Handle group(check_id(H5Gcreate2(file, "sponge", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "sponge"), H5Gclose);
+  write_buffers(group, "buffer_x", "buffer_x_offsets", state.sponge_buffer_x);
+  write_buffers(group, "buffer_z", "buffer_z_offsets", state.sponge_buffer_z);
+  attribute_int(group, "damped_particle_steps", state.damped_particle_steps);
+}
+
 void write_contents(hid_t file, const StateRecord& state, const SnapshotMetadata& metadata) {
   const std::size_t n = state.size();
   const int dim = state.dimension;
@@ -197,6 +224,7 @@ void write_contents(hid_t file, const StateRecord& state, const SnapshotMetadata
   dataset(particles, "constant", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, state.constant, n, 1, "rho0 kg/m^3 (liquid) or K (ideal gas)");
 
   // Viewing fields: x and v always with 3 columns (z = 0 in 2D) for XDMF.
+  if (!state.sponge_buffer_x.empty()) write_sponge_buffers(file, state);
   Handle fields(check_id(H5Gcreate2(file, "fields", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "fields"), H5Gclose);
   dataset(fields, "x", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE,
           rows_of<double>(n, 3, dim, [&](int a, std::size_t i) { return state.x[a][i]; }), n, 3, "m");
@@ -283,6 +311,27 @@ struct Reader {
     double value = 0;
     numbers(name, H5T_NATIVE_DOUBLE, &value, 1);
     return value;
+  }
+  bool has_link(const char* name) const { return H5Lexists(file, name, H5P_DEFAULT) > 0; }
+  long long group_integer(const char* group_name, const char* name) const {
+    Handle group(H5Gopen2(file, group_name, H5P_DEFAULT), H5Gclose);
+    if (group < 0 || H5Aexists(group, name) <= 0) fail(std::string("missing attribute ") + group_name + "/" + name);
+    Handle attribute(H5Aopen(group, name, H5P_DEFAULT), H5Aclose);
+    long long value = 0;
+    if (attribute < 0 || H5Aread(attribute, H5T_NATIVE_LLONG, &value) < 0) fail(std::string("cannot read attribute ") + group_name + "/" + name);
+    return value;
+  }
+  // n buffers from their concatenated bytes and n + 1 offsets.
+  std::vector<InformationBuffer> buffers(const char* bytes_name, const char* offsets_name, hsize_t n) const {
+    const auto offsets = data<std::uint64_t>(offsets_name, H5T_NATIVE_UINT64, n + 1, 1);
+    const std::uint64_t size = offsets.back();
+    const auto bytes = data<std::uint8_t>(bytes_name, H5T_NATIVE_UINT8, size, 1);
+    std::vector<InformationBuffer> out(n);
+    for (hsize_t i = 0; i < n; ++i) {
+      if (offsets[i] > offsets[i + 1] || offsets[i + 1] > size) fail(std::string("dataset ") + offsets_name + " is not a list of offsets");
+      out[i] = InformationBuffer::from_bytes(std::span<const std::uint8_t>(bytes.data() + offsets[i], offsets[i + 1] - offsets[i]));
+    }
+    return out;
   }
 
   template <class T>
@@ -433,6 +482,11 @@ Snapshot read_snapshot(const std::string& path) {
   }
   for (hsize_t i = 0; i < n; ++i) {
     if (state.id[i] != static_cast<std::int64_t>(i)) reader.fail("particle ids are not 0..N-1 in order");
+  }
+  if (reader.has_link("sponge")) {
+    state.sponge_buffer_x = reader.buffers("sponge/buffer_x", "sponge/buffer_x_offsets", n);
+    state.sponge_buffer_z = reader.buffers("sponge/buffer_z", "sponge/buffer_z_offsets", n);
+    state.damped_particle_steps = reader.group_integer("sponge", "damped_particle_steps");
   }
   const std::string recomputed = hex64(hash_state(state));
   if (state.width == Width::double_double) {
