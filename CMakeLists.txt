@@ -9,7 +9,7 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS ON) # native __int128 in <type_traits> and <limits>
 
-# Deterministic floating point is part of the product (DESIGN.md invariant 6):
+# Deterministic floating point is part of the product (docs/foundations.md, invariant 6):
 # no contraction into FMA, never -ffast-math.
 add_compile_options(-ffp-contract=off -fno-fast-math -Wall -Wextra)
 set(CMAKE_CXX_FLAGS_RELEASE "-O3")

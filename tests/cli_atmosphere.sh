@@ -6,7 +6,8 @@
 #  - gravity_wave_modes: the default mode (20 km, n = 3) oscillates within
 #    2% of the isothermal compressible dispersion relation (measured -0.05%
 #    over 25 min);
-#  - flow over conveyed terrain walls without the sponge is bit-reversible.
+#  - flow over conveyed terrain walls without the sponge is bit-reversible;
+#  - info names the baseline's sponge reversible (buffered), or irreversible when told.
 set -eu
 revsph=$1
 cases=$2
@@ -35,7 +36,10 @@ trip=$("$revsph" roundtrip "$cases/trex_reversible.toml" --steps 300 --threads 2
 echo "trex_reversible, small channel, 300 steps each way: exact $(echo "$trip" | json_field exact)"
 [ "$(echo "$trip" | json_field exact)" = "True" ]
 
-# The sponge makes the baseline irreversible, and info says so.
+# The baseline's sponge is buffered (reversible), and info says so; with
+# sponge.reversible = false it is listed as irreversible.
 "$revsph" info "$cases/trex_baseline.toml" "${small[@]}" > "$work/info.txt" 2>/dev/null
+grep -q "reversible (buffered)" "$work/info.txt"
+"$revsph" info "$cases/trex_baseline.toml" "${small[@]}" --set sponge.reversible=false > "$work/info.txt" 2>/dev/null
 grep -q "irreversible: Rayleigh sponge" "$work/info.txt"
 echo "cli_atmosphere: all checks passed"

@@ -167,7 +167,7 @@ TEST_CASE("a time step above the stability estimate is refused, unless the scene
   message = error_of(replace(good, "steps = 10", "steps = 10\ndt = 0.1"));
   CHECK(message.rfind("scene.toml:18: time.dt: dt = 0.1 s is above the stability estimate 0.0075 s", 0) == 0);
   CHECK_NOTHROW(parse_scene_text(good, "scene.toml", {"time.courant=0.8", "time.check_stability=false"}));
-  // The estimate is the integrator's (bench/stability_map.sh: yoshida4 fails at 0.5 R/c, kahan_li6 holds 0.7).
+  // The estimate is the integrator's (bench/stability_map/stability_map.sh: yoshida4 fails at 0.5 R/c, kahan_li6 holds 0.7).
   CHECK_NOTHROW(parse_scene_text(good, "scene.toml", {"time.courant=0.45"}));
   message = error_of(good, {"time.courant=0.45", "time.integrator=yoshida4"});
   CHECK(message.find("(0.4 R / c for yoshida4)") != std::string::npos);

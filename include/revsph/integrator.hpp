@@ -25,7 +25,7 @@ std::vector<double> substeps(IntegratorType type);
 // kick[s] = gamma_{s-1} / 2 after the last (equal to kick[0]).
 std::vector<double> kick_scales(IntegratorType type);
 
-// The largest Courant number dt c / R every run of bench/stability_map.sh
+// The largest Courant number dt c / R every run of bench/stability_map/stability_map.sh
 // survived with this integrator (dam_break_coarse and perturbed_box, three
 // and two resolutions, Wendland C2 R = 3 and 4 dr, cubic spline): leapfrog
 // 0.5, yoshida4 0.4 (its -1.70 dt substep), kahan_li6 0.7. docs/status.md.

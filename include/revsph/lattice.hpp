@@ -47,7 +47,7 @@ template <class T>
 }
 
 // Per-type lattice arithmetic. Every conversion and addition reports overflow
-// instead of wrapping (DESIGN.md invariant 5).
+// instead of wrapping (docs/foundations.md, invariant 5).
 template <class T>
 struct NumberTraits;
 

@@ -1,6 +1,6 @@
 // The one place force code gets transcendental functions from, so that a
 // portable implementation can replace libm without touching the physics
-// (DESIGN.md invariant 6).
+// (docs/foundations.md, invariant 6).
 #pragma once
 
 #include <cmath>

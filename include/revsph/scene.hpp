@@ -149,7 +149,7 @@ struct Scene {
   double max_particle_mass() const;
   // The largest dt the scene's explicit step is expected to survive,
   // stable_courant(integrator) R / c: 0.5 for leapfrog, 0.4 yoshida4, 0.7
-  // kahan_li6, measured by bench/stability_map.sh (flows there stay below
+  // kahan_li6, measured by bench/stability_map/stability_map.sh (flows there stay below
   // Mach 0.3; docs/status.md).
   double stability_limit() const;
   bool has_walls() const;

@@ -1,4 +1,4 @@
-// Conservative well-balancing of a stratified gas (PHYSICS.md): the energy
+// Conservative well-balancing of a stratified gas (docs/foundations.md, "Well-balancing"): the energy
 // gains  beta sum_a m_a B(z_a) / rho_a  with B(z) = p0 exp(-z/H), the
 // isothermal background pressure. Its exact force is the pair force with
 // P_a - beta B(z_a) in place of P_a, plus a vertical body force
