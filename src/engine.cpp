@@ -5,10 +5,10 @@
 
 namespace revsph {
 
-std::unique_ptr<Engine> make_engine_2d(const Scene& scene, const LatticeChoice& lattice);
-std::unique_ptr<Engine> make_engine_3d(const Scene& scene, const LatticeChoice& lattice);
+std::unique_ptr<Engine> make_engine_2d(const Scene& scene, const LatticeChoice& lattice, EngineStart start);
+std::unique_ptr<Engine> make_engine_3d(const Scene& scene, const LatticeChoice& lattice, EngineStart start);
 
-std::unique_ptr<Engine> make_engine(const Scene& scene) {
+std::unique_ptr<Engine> make_engine(const Scene& scene, EngineStart start) {
   const Vector3 lower = scene.box_lower();
   const Vector3 upper = scene.box_upper();
   double extent = 0;
@@ -19,7 +19,7 @@ std::unique_ptr<Engine> make_engine(const Scene& scene) {
   } catch (const std::invalid_argument& error) {
     throw InputError(scene.source_path + ": lattice.width: " + error.what());
   }
-  return scene.dimension == 2 ? make_engine_2d(scene, lattice) : make_engine_3d(scene, lattice);
+  return scene.dimension == 2 ? make_engine_2d(scene, lattice, start) : make_engine_3d(scene, lattice, start);
 }
 
 } // namespace revsph

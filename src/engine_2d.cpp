@@ -4,8 +4,8 @@
 
 namespace revsph {
 
-std::unique_ptr<Engine> make_engine_2d(const Scene& scene, const LatticeChoice& lattice) {
-  return make_simulation<2>(scene, lattice);
+std::unique_ptr<Engine> make_engine_2d(const Scene& scene, const LatticeChoice& lattice, EngineStart start) {
+  return make_simulation<2>(scene, lattice, start);
 }
 
 } // namespace revsph

@@ -196,21 +196,29 @@ void check_positive(SectionReader& reader, const std::string& key, double value)
   }
 }
 
-Scene read_scene(const toml::table& document, const std::string& source) {
-  Scene scene;
+// The parsed document and the name errors cite, with a reader per section.
+struct SceneDocument {
+  const toml::table& document;
+  const std::string& source;
+  SectionReader section(const char* name) const { return SectionReader(document[name].as_table(), name, source); }
+};
 
-  for (auto&& [key, node] : document) {
+// Every top-level key must be a known section, written as a table.
+void check_sections(const SceneDocument& reader) {
+  for (auto&& [key, node] : reader.document) {
     if (!scene_sections().count(std::string(key.str()))) {
-      throw InputError(node_location(node, source) + ": " + std::string(key.str()) + ": unknown section");
+      throw InputError(node_location(node, reader.source) + ": " + std::string(key.str()) + ": unknown section");
     }
     if (key.str() != "fluid" && !node.is_table()) {
-      throw InputError(node_location(node, source) + ": " + std::string(key.str()) + ": must be a section [" +
+      throw InputError(node_location(node, reader.source) + ": " + std::string(key.str()) + ": must be a section [" +
                        std::string(key.str()) + "]");
     }
   }
-  auto section = [&](const char* name) { return SectionReader(document[name].as_table(), name, source); };
+}
 
-  SectionReader about = section("scene");
+// [scene]: name, description, dimension.
+void read_scene_section(const SceneDocument& reader, Scene& scene) {
+  SectionReader about = reader.section("scene");
   scene.name = about.text("name", "unnamed");
   if (!plain_name(scene.name)) {
     about.fail("name", "must be a plain file-name stem: 1 to " + std::to_string(max_name_length) +
@@ -220,9 +228,12 @@ Scene read_scene(const toml::table& document, const std::string& source) {
   scene.dimension = static_cast<int>(about.integer("dimension", 2));
   if (scene.dimension != 2 && scene.dimension != 3) about.fail("dimension", "must be 2 or 3");
   about.reject_unknown_keys();
-  const int dim = scene.dimension;
+}
 
-  SectionReader domain = section("domain");
+// [domain].
+void read_domain(const SceneDocument& reader, Scene& scene) {
+  const int dim = scene.dimension;
+  SectionReader domain = reader.section("domain");
   scene.size = domain.vector("size", {1, 1, 1}, dim);
   for (int axis = 0; axis < dim; ++axis) {
     if (!(scene.size[axis] > 0)) domain.fail("size", "every extent must be positive");
@@ -232,25 +243,37 @@ Scene read_scene(const toml::table& document, const std::string& source) {
   if (layers < 0 || layers > 20) domain.fail("wall_layers", "must be between 0 and 20");
   scene.wall_layers = static_cast<int>(layers);
   domain.reject_unknown_keys();
+}
 
-  SectionReader particles = section("particles");
+// [particles].
+void read_particles(const SceneDocument& reader, Scene& scene) {
+  SectionReader particles = reader.section("particles");
   scene.spacing = particles.number("spacing", 0.01);
   check_positive(particles, "spacing", scene.spacing);
   particles.reject_unknown_keys();
+}
 
-  SectionReader kernel = section("kernel");
+// [kernel].
+void read_kernel(const SceneDocument& reader, Scene& scene) {
+  SectionReader kernel = reader.section("kernel");
   std::string kernel_text = kernel.text("type", "wendland_c2");
   if (!parse_kernel(kernel_text, scene.kernel)) kernel.fail("type", "unknown kernel '" + kernel_text + "' (wendland_c2, cubic_spline)");
   scene.support_factor = kernel.number("support", 3.0);
   if (!(scene.support_factor >= 1.0 && scene.support_factor <= 10.0)) kernel.fail("support", "must be between 1 and 10 particle spacings");
   kernel.reject_unknown_keys();
+}
 
-  SectionReader sph = section("sph");
+// [sph].
+void read_sph(const SceneDocument& reader, Scene& scene) {
+  SectionReader sph = reader.section("sph");
   std::string density_text = sph.text("density", "summation");
   if (!parse_density_method(density_text, scene.density_method)) sph.fail("density", "unknown density method '" + density_text + "' (summation, continuity)");
   sph.reject_unknown_keys();
+}
 
-  SectionReader material = section("material");
+// [material]: the equation of state and its constants.
+void read_material(const SceneDocument& reader, Scene& scene) {
+  SectionReader material = reader.section("material");
   std::string eos_text = material.text("eos", "liquid");
   if (!parse_eos(eos_text, scene.eos.type)) material.fail("eos", "unknown equation of state '" + eos_text + "' (liquid, ideal_gas, isothermal)");
   scene.density = material.number("density", 1000.0);
@@ -288,12 +311,19 @@ Scene read_scene(const toml::table& document, const std::string& source) {
     material.fail("sound_speed", "not for eos = \"ideal_gas\" (its sound speed is sqrt(gamma P / rho))");
   }
   material.reject_unknown_keys();
+}
 
-  SectionReader gravity = section("gravity");
+// [gravity].
+void read_gravity(const SceneDocument& reader, Scene& scene) {
+  const int dim = scene.dimension;
+  SectionReader gravity = reader.section("gravity");
   scene.gravity = gravity.vector("acceleration", {0, 0, 0}, dim);
   gravity.reject_unknown_keys();
+}
 
-  SectionReader lattice = section("lattice");
+// [lattice].
+void read_lattice(const SceneDocument& reader, Scene& scene) {
+  SectionReader lattice = reader.section("lattice");
   std::string width_text = lattice.text("width", "auto");
   if (width_text == "auto") {
     scene.lattice.width_automatic = true;
@@ -312,8 +342,11 @@ Scene read_scene(const toml::table& document, const std::string& source) {
   if (headroom < 0 || headroom > 64) lattice.fail("headroom_bits", "must be between 0 and 64");
   scene.lattice.headroom_bits = static_cast<int>(headroom);
   lattice.reject_unknown_keys();
+}
 
-  SectionReader time = section("time");
+// [time].
+void read_time(const SceneDocument& reader, Scene& scene) {
+  SectionReader time = reader.section("time");
   if (time.has("dt")) {
     scene.dt = time.number("dt", 0.0);
     check_positive(time, "dt", scene.dt);
@@ -332,8 +365,12 @@ Scene read_scene(const toml::table& document, const std::string& source) {
     time.fail("integrator", "unknown integrator '" + integrator_text + "' (leapfrog, yoshida4, kahan_li6)");
   }
   time.reject_unknown_keys();
+}
 
-  SectionReader initial = section("initial");
+// [initial]: velocities, stratification, relaxation, density matching.
+void read_initial(const SceneDocument& reader, Scene& scene) {
+  const int dim = scene.dimension;
+  SectionReader initial = reader.section("initial");
   std::string velocity_text = initial.text("velocity", "rest");
   if (velocity_text == "rest") scene.initial_velocity = InitialVelocity::rest;
   else if (velocity_text == "uniform") scene.initial_velocity = InitialVelocity::uniform;
@@ -364,7 +401,7 @@ Scene read_scene(const toml::table& document, const std::string& source) {
     if (!vertical) initial.fail("stratification", "needs gravity along the last axis, pointing down");
   }
   if (scene.background_pressure_fraction != 0 && !scene.isothermal_atmosphere) {
-    material.fail("background_pressure_fraction", "needs initial.stratification = \"isothermal\" (the background it subtracts)");
+    reader.section("material").fail("background_pressure_fraction", "needs initial.stratification = \"isothermal\" (the background it subtracts)");
   }
   scene.relaxation_steps = initial.integer("relaxation_steps", 0);
   if (scene.relaxation_steps < 0) initial.fail("relaxation_steps", "must not be negative");
@@ -379,9 +416,13 @@ Scene read_scene(const toml::table& document, const std::string& source) {
   if (seed < 0) initial.fail("seed", "must not be negative");
   scene.seed = static_cast<unsigned long long>(seed);
   initial.reject_unknown_keys();
+}
 
-  SectionReader wave = section("wave_mode");
-  if (document.contains("wave_mode")) {
+// [wave_mode].
+void read_wave_mode(const SceneDocument& reader, Scene& scene) {
+  const int dim = scene.dimension;
+  SectionReader wave = reader.section("wave_mode");
+  if (reader.document.contains("wave_mode")) {
     WaveMode& mode = scene.wave_mode;
     mode.enabled = true;
     mode.horizontal_wavelength = wave.number("horizontal_wavelength", scene.size[0]);
@@ -400,9 +441,13 @@ Scene read_scene(const toml::table& document, const std::string& source) {
     }
   }
   wave.reject_unknown_keys();
+}
 
-  SectionReader terrain = section("terrain");
-  if (document.contains("terrain")) {
+// [terrain].
+void read_terrain(const SceneDocument& reader, Scene& scene) {
+  const int dim = scene.dimension;
+  SectionReader terrain = reader.section("terrain");
+  if (reader.document.contains("terrain")) {
     scene.terrain.enabled = true;
     scene.terrain.height = terrain.number("height", 100.0);
     if (!(scene.terrain.height >= 0)) terrain.fail("height", "must not be negative");
@@ -418,8 +463,11 @@ Scene read_scene(const toml::table& document, const std::string& source) {
     }
   }
   terrain.reject_unknown_keys();
+}
 
-  SectionReader flow = section("flow");
+// [flow].
+void read_flow(const SceneDocument& reader, Scene& scene) {
+  SectionReader flow = reader.section("flow");
   scene.flow_velocity = flow.number("velocity", 0.0);
   if (scene.flow_velocity != 0) {
     if (!scene.isothermal_atmosphere || !scene.periodic[0]) {
@@ -436,9 +484,13 @@ Scene read_scene(const toml::table& document, const std::string& source) {
     }
   }
   flow.reject_unknown_keys();
+}
 
-  SectionReader sponge = section("sponge");
-  if (document.contains("sponge")) {
+// [sponge].
+void read_sponge(const SceneDocument& reader, Scene& scene) {
+  const int dim = scene.dimension;
+  SectionReader sponge = reader.section("sponge");
+  if (reader.document.contains("sponge")) {
     scene.sponge.enabled = true;
     scene.sponge.top = scene.size[dim - 1];
     scene.sponge.bottom = sponge.number("bottom", 0.75 * scene.sponge.top);
@@ -452,8 +504,11 @@ Scene read_scene(const toml::table& document, const std::string& source) {
     scene.sponge.reversible = sponge.boolean("reversible", true);
   }
   sponge.reject_unknown_keys();
+}
 
-  SectionReader output = section("output");
+// [output].
+void read_output(const SceneDocument& reader, Scene& scene) {
+  SectionReader output = reader.section("output");
   scene.output_enabled = output.boolean("enabled", true);
   scene.output_directory = output.text("directory", "");
   scene.output_every_steps = output.integer("every_steps", 0);
@@ -465,16 +520,20 @@ Scene read_scene(const toml::table& document, const std::string& source) {
     output.fail("picture", "unknown field '" + scene.picture_field + "' (speed, rho, P, kind)");
   }
   output.reject_unknown_keys();
+}
 
+// [[fluid]] blocks, each inside the domain.
+void read_fluid_blocks(const SceneDocument& reader, Scene& scene) {
+  const int dim = scene.dimension;
   // [[fluid]] blocks, each inside the domain.
-  const toml::node* fluid_node = document.get("fluid");
+  const toml::node* fluid_node = reader.document.get("fluid");
   const toml::array* blocks = fluid_node ? fluid_node->as_array() : nullptr;
-  if (!fluid_node) throw InputError(source + ": fluid: no [[fluid]] block; a scene needs at least one");
+  if (!fluid_node) throw InputError(reader.source + ": fluid: no [[fluid]] block; a scene needs at least one");
   if (!blocks || !blocks->is_array_of_tables()) {
-    throw InputError(node_location(*fluid_node, source) + ": fluid: must be blocks written [[fluid]]");
+    throw InputError(node_location(*fluid_node, reader.source) + ": fluid: must be blocks written [[fluid]]");
   }
   for (size_t i = 0; i < blocks->size(); ++i) {
-    SectionReader block(blocks->get(i)->as_table(), "fluid[" + std::to_string(i) + "]", source);
+    SectionReader block(blocks->get(i)->as_table(), "fluid[" + std::to_string(i) + "]", reader.source);
     FluidBlock fluid;
     fluid.lower = block.vector("lower", {0, 0, 0}, dim);
     fluid.upper = block.vector("upper", scene.size, dim);
@@ -489,7 +548,11 @@ Scene read_scene(const toml::table& document, const std::string& source) {
     block.reject_unknown_keys();
     scene.fluid.push_back(fluid);
   }
+}
 
+// Requirements across sections, checked once every section is read.
+void check_across_sections(const SceneDocument& reader, Scene& scene) {
+  const int dim = scene.dimension;
   // A particle half a spacing inside a wall sees layers out to support - 1
   // spacings; fewer layers truncate its kernel and its density sum.
   const int layers_needed = static_cast<int>(std::ceil(scene.support_factor - 1e-9)) - 1;
@@ -497,11 +560,11 @@ Scene read_scene(const toml::table& document, const std::string& source) {
     std::ostringstream text;
     text << "must be at least " << layers_needed << " for a kernel support of " << scene.support_factor
          << " spacings (got " << scene.wall_layers << ")";
-    domain.fail("wall_layers", text.str());
+    reader.section("domain").fail("wall_layers", text.str());
   }
   for (int axis = 0; axis < dim; ++axis) {
     if (scene.periodic[axis] && scene.size[axis] < 3.0 * scene.support_radius()) {
-      domain.fail("size", "a periodic extent must be at least 3 kernel supports (" +
+      reader.section("domain").fail("size", "a periodic extent must be at least 3 kernel supports (" +
                               std::to_string(3.0 * scene.support_radius()) + " m)");
     }
   }
@@ -510,11 +573,34 @@ Scene read_scene(const toml::table& document, const std::string& source) {
     text << "dt = " << scene.time_step() << " s is above the stability estimate " << scene.stability_limit() << " s ("
          << stable_courant(scene.integrator) << " R / c for " << integrator_name(scene.integrator)
          << "); lower it, or set time.check_stability = false to run anyway";
-    time.fail(scene.dt > 0 ? "dt" : "courant", text.str());
+    reader.section("time").fail(scene.dt > 0 ? "dt" : "courant", text.str());
   }
   if (scene.lattice.position_resolution > 0.01 * scene.spacing) {
-    lattice.fail("position_resolution", "must be finer than 1% of the particle spacing");
+    reader.section("lattice").fail("position_resolution", "must be finer than 1% of the particle spacing");
   }
+}
+
+Scene read_scene(const toml::table& document, const std::string& source) {
+  const SceneDocument reader{document, source};
+  check_sections(reader);
+  Scene scene;
+  read_scene_section(reader, scene);
+  read_domain(reader, scene);
+  read_particles(reader, scene);
+  read_kernel(reader, scene);
+  read_sph(reader, scene);
+  read_material(reader, scene);
+  read_gravity(reader, scene);
+  read_lattice(reader, scene);
+  read_time(reader, scene);
+  read_initial(reader, scene);
+  read_wave_mode(reader, scene);
+  read_terrain(reader, scene);
+  read_flow(reader, scene);
+  read_sponge(reader, scene);
+  read_output(reader, scene);
+  read_fluid_blocks(reader, scene);
+  check_across_sections(reader, scene);
   return scene;
 }
 

@@ -112,7 +112,7 @@ TEST_CASE("the damped channel gives the same bits on one and two threads, and re
   const StateRecord middle = two->export_state();
   two->advance(30);
   CHECK(one->state_hash() == two->state_hash());
-  auto restarted = make_engine(damped_channel({"initial.relaxation_steps=0"}));
+  auto restarted = make_engine(damped_channel(), EngineStart::restart);
   restarted->import_state(middle);
   restarted->advance(30);
   CHECK(restarted->state_hash() == one->state_hash());
@@ -120,7 +120,7 @@ TEST_CASE("the damped channel gives the same bits on one and two threads, and re
   StateRecord stripped = middle;
   stripped.sponge_buffer_x.clear();
   stripped.sponge_buffer_z.clear();
-  auto refusing = make_engine(damped_channel({"initial.relaxation_steps=0"}));
+  auto refusing = make_engine(damped_channel(), EngineStart::restart);
   CHECK_THROWS_AS(refusing->import_state(stripped), InputError);
   omp_set_num_threads(1);
 }

@@ -107,7 +107,7 @@ std::unique_ptr<Engine> trex_proxy_restarted(long long steps) {
   auto first = make_engine(trex_proxy());
   first->advance(steps / 2);
   const StateRecord record = first->export_state();
-  auto second = make_engine(trex_proxy({"initial.relaxation_steps=0"}));
+  auto second = make_engine(trex_proxy(), EngineStart::restart);
   second->import_state(record);
   second->advance(steps - steps / 2);
   return second;

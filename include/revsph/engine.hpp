@@ -145,6 +145,11 @@ public:
 
 // Builds particles and lattice from the scene. Throws InputError when the
 // scene cannot be put on a lattice (a forced width too narrow, say).
-std::unique_ptr<Engine> make_engine(const Scene& scene);
+// What the engine is built for. A restart replaces the state with a
+// snapshot's, which holds the relaxed state already: the relaxation steps
+// are skipped (the rest of the setup runs as for a fresh start).
+enum class EngineStart { fresh, restart };
+
+std::unique_ptr<Engine> make_engine(const Scene& scene, EngineStart start = EngineStart::fresh);
 
 } // namespace revsph

@@ -33,7 +33,7 @@ class Simulation final : public Engine {
   using Traits = NumberTraits<Number>;
 
 public:
-  Simulation(const Scene& scene, const LatticeChoice& lattice);
+  Simulation(const Scene& scene, const LatticeChoice& lattice, EngineStart start = EngineStart::fresh);
 
   void advance(long long steps, const ProgressCallback& progress) override;
   void flip_momenta() override;
@@ -133,7 +133,7 @@ private:
 // ---------------------------------------------------------------------------
 
 template <int Dim, class Number>
-Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lattice)
+Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lattice, EngineStart start)
     : scene_(scene), dt_(scene.time_step()), forces_(scene, scene.time_step()) {
   info_.lattice = lattice;
   info_.dt = dt_;
@@ -187,7 +187,7 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
                           "stays reversible; it is not a function of the positions, so no Hamiltonian is conserved exactly");
   }
   compute_forces();
-  if (scene.relaxation_steps > 0) relax(scene.relaxation_steps, scene.relaxation_damping);
+  if (scene.relaxation_steps > 0 && start == EngineStart::fresh) relax(scene.relaxation_steps, scene.relaxation_damping);
   if (scene.wave_mode.enabled) info_.setup_steps.push_back(excite_wave_mode(state_, scene));
   if (scene.flow_velocity != 0.0) {
     info_.terms.push_back(start_flow(state_, scene));

@@ -50,7 +50,6 @@ Session open_session(const CommonOptions& common, bool with_output) {
     std::vector<std::string> overrides = lines_of(snapshot.metadata.scene_overrides);
     overrides.insert(overrides.end(), common.overrides.begin(), common.overrides.end());
     session.scene = parse_scene_text(snapshot.metadata.scene_toml, snapshot.metadata.scene_source, overrides);
-    session.scene.relaxation_steps = 0; // the snapshot holds the relaxed state already
     session.restarted = true;
   } else if (common.case_path.empty()) {
     session.scene = parse_scene_text(default_scene_text(), "<embedded dam_break_coarse>", common.overrides);
@@ -59,7 +58,7 @@ Session open_session(const CommonOptions& common, bool with_output) {
   }
   // Nothing of the scene's size is allocated before its estimate fits.
   check_footprint(session.scene);
-  session.engine = make_engine(session.scene);
+  session.engine = make_engine(session.scene, session.restarted ? EngineStart::restart : EngineStart::fresh);
   if (session.restarted) {
     try {
       session.engine->import_state(snapshot.state);

@@ -119,20 +119,23 @@ void RunOutput::sample(Engine& engine, long long reversal_error) {
   std::ostringstream row;
   row.precision(17);
   row << engine.steps_done() << "," << engine.time() << "," << engine.direction() << "," << energy.kinetic << ","
-      << energy.internal << "," << energy.gravitational << "," << energy.wall << "," << energy.total() << ","
+      << energy.internal << "," << energy.gravitational << "," << energy.wall << "," << energy.background << ","
+      << energy.total() << ","
       << engine.max_speed();
   const auto momentum = engine.total_momentum();
   for (int axis = 0; axis < 3; ++axis) row << "," << (axis < static_cast<int>(momentum.size()) ? momentum[axis] : "");
   row << ",";
   if (reversal_error >= 0) row << reversal_error;
   row << ",";
-  if (scene_.wave_mode.enabled) row << engine.wave_mode_amplitude();
+  // The wave-mode probe: NaN (an empty cell) when the scene has no mode.
+  const double mode = engine.wave_mode_amplitude();
+  if (!std::isnan(mode)) row << mode;
   rows_.push_back(row.str());
 }
 
 void RunOutput::write_timeseries() const {
   std::string text =
-      "step,time_s,direction,kinetic_J,internal_J,gravitational_J,wall_J,total_J,max_speed_m_per_s,"
+      "step,time_s,direction,kinetic_J,internal_J,gravitational_J,wall_J,background_J,total_J,max_speed_m_per_s,"
       "momentum_x_lattice,momentum_y_lattice,momentum_z_lattice,reversal_error_lattice,wave_mode_m_per_s\n";
   for (const auto& row : rows_) text += row + "\n";
   write_file_atomically(timeseries_path(directory_, scene_), text);
