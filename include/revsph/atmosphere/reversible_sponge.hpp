@@ -24,6 +24,7 @@
 #include "revsph/lattice_state.hpp"
 
 #include <algorithm>
+#include <new>
 #include <cmath>
 #include <cstdint>
 #include <sstream>
@@ -106,13 +107,24 @@ private:
       if (n == keep_factor_denominator) continue;
       const std::uint32_t id = particles.id[a];
       const Number reference = reference_of(state, a, flow_velocity);
-      if (!exchange(particles.momentum[0][a], reference, buffer_x_[id], n, reversed, unsqueezing)) {
-        failure.record(id, "lattice overflow in the reversible sponge");
-        continue;
-      }
-      if (!exchange(particles.momentum[Dim - 1][a], Number(0), buffer_z_[id], n, reversed, unsqueezing)) {
-        exchange(particles.momentum[0][a], reference, buffer_x_[id], n, reversed, !unsqueezing);
-        failure.record(id, "lattice overflow in the reversible sponge");
+      // No exception may leave the parallel loop: a buffer that cannot grow
+      // (allocation failure) stops the run like an overflow, with the
+      // particle's x component taken back.
+      bool x_done = false;
+      try {
+        if (!exchange(particles.momentum[0][a], reference, buffer_x_[id], n, reversed, unsqueezing)) {
+          failure.record(id, "lattice overflow in the reversible sponge");
+          continue;
+        }
+        x_done = true;
+        if (!exchange(particles.momentum[Dim - 1][a], Number(0), buffer_z_[id], n, reversed, unsqueezing)) {
+          exchange(particles.momentum[0][a], reference, buffer_x_[id], n, reversed, !unsqueezing);
+          failure.record(id, "lattice overflow in the reversible sponge");
+          continue;
+        }
+      } catch (const std::bad_alloc&) {
+        if (x_done) exchange(particles.momentum[0][a], reference, buffer_x_[id], n, reversed, !unsqueezing);
+        failure.record(id, "out of memory for the reversible sponge's buffers");
         continue;
       }
       done_[a] = 1;
