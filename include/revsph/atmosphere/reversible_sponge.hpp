@@ -17,6 +17,7 @@
 // included.
 #pragma once
 
+#include "revsph/atmosphere/sponge.hpp"
 #include "revsph/atmosphere/terrain.hpp"
 #include "revsph/engine.hpp"
 #include "revsph/failure.hpp"
@@ -219,8 +220,7 @@ public:
 
   std::string describe(const Sponge& sponge) const {
     std::ostringstream text;
-    text << "Rayleigh sponge above z = " << sponge.bottom << " m (rate " << sponge.rate
-         << " 1/s at the lid) damps u - U and w: reversible (buffered), keep factor n(z)/2^32 tabulated every "
+    text << describe_sponge(sponge) << ": reversible (buffered), keep factor n(z)/2^32 tabulated every "
          << std::ldexp(1.0, shift_) << " lattice units";
     return text.str();
   }
