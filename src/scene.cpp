@@ -116,7 +116,7 @@ namespace {
 const std::set<std::string>& scene_sections() {
   static const std::set<std::string> sections = {"scene", "domain", "particles", "kernel", "material",
                                                  "sph", "gravity", "lattice", "time", "initial", "wave_mode", "terrain", "flow",
-                                                 "sponge", "fluid", "output"};
+                                                 "sponge", "lateral_zones", "fluid", "output"};
   return sections;
 }
 
@@ -506,6 +506,33 @@ void read_sponge(const SceneDocument& reader, Scene& scene) {
   sponge.reject_unknown_keys();
 }
 
+// [lateral_zones].
+void read_lateral_zones(const SceneDocument& reader, Scene& scene) {
+  SectionReader zones = reader.section("lateral_zones");
+  if (reader.document.contains("lateral_zones")) {
+    LateralZones& lateral = scene.lateral_zones;
+    lateral.enabled = true;
+    lateral.length = scene.size[0];
+    if (!scene.periodic[0]) zones.fail("width", "lateral zones need a periodic x axis (domain.periodic)");
+    lateral.width = zones.number("width", 0.1 * lateral.length);
+    if (!(lateral.width > 0 && lateral.width < 0.25 * lateral.length)) {
+      zones.fail("width", "must lie in (0, a quarter of domain.size along x)");
+    }
+    if (scene.terrain.enabled && lateral.distance_to_end(std::fmod(scene.terrain.crest, lateral.length)) <
+                                     lateral.width + 2.0 * scene.terrain.half_width) {
+      zones.fail("width", "the zones reach within two terrain half widths of the crest");
+    }
+    lateral.rate = zones.number("rate", 0.005);
+    check_positive(zones, "rate", lateral.rate);
+    if (lateral.rate * scene.time_step() >= 1.0) zones.fail("rate", "rate x dt must stay below 1");
+    lateral.reversible = zones.boolean("reversible", true);
+    if (scene.sponge.enabled && lateral.reversible != scene.sponge.reversible) {
+      zones.fail("reversible", "must equal sponge.reversible: the sponge and the zones are one damping");
+    }
+  }
+  zones.reject_unknown_keys();
+}
+
 // [output].
 void read_output(const SceneDocument& reader, Scene& scene) {
   SectionReader output = reader.section("output");
@@ -598,6 +625,7 @@ Scene read_scene(const toml::table& document, const std::string& source) {
   read_terrain(reader, scene);
   read_flow(reader, scene);
   read_sponge(reader, scene);
+  read_lateral_zones(reader, scene);
   read_output(reader, scene);
   read_fluid_blocks(reader, scene);
   check_across_sections(reader, scene);

@@ -1,5 +1,6 @@
-// The reversible Rayleigh sponge: damping that keeps the bits it destroys
-// in per-particle information buffers, so a damped run comes back exactly.
+// The reversible Rayleigh sponge and lateral relaxation zones: damping that
+// keeps the bits it destroys in per-particle information buffers, so a
+// damped run comes back exactly.
 #include "helpers.hpp"
 
 #include <doctest/doctest.h>
@@ -21,6 +22,30 @@ Scene damped_channel(const std::vector<std::string>& extra = {}) {
                                         "initial.density_matching_sweeps=10", "sponge.rate=0.05"};
   overrides.insert(overrides.end(), extra.begin(), extra.end());
   return case_scene("trex_baseline", overrides);
+}
+
+// The same channel with relaxation zones 8 km wide at its ends (the crest
+// at 30 km stays two half widths clear of them).
+Scene zoned_channel(const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> overrides = {"lateral_zones.width=8000.0", "lateral_zones.rate=0.05"};
+  overrides.insert(overrides.end(), extra.begin(), extra.end());
+  Scene scene = damped_channel(overrides);
+  return scene;
+}
+
+// Largest |difference| of any momentum component between two states, over
+// the particles that `select` picks by their record index.
+template <class Select>
+int128 largest_momentum_difference(const StateRecord& a, const StateRecord& b, Select select) {
+  int128 largest = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (!select(i)) continue;
+    for (int axis = 0; axis < 2; ++axis) {
+      const int128 d = a.momentum[axis][i] - b.momentum[axis][i];
+      largest = std::max(largest, d < 0 ? -d : d);
+    }
+  }
+  return largest;
 }
 
 } // namespace
@@ -122,6 +147,63 @@ TEST_CASE("the damped channel gives the same bits on one and two threads, and re
   stripped.sponge_buffer_z.clear();
   auto refusing = make_engine(damped_channel(), EngineStart::restart);
   CHECK_THROWS_AS(refusing->import_state(stripped), InputError);
+  omp_set_num_threads(1);
+}
+
+TEST_CASE("lateral zones damp only near the channel's ends, within three lattice units of their irreversible form") {
+  // One step from the same unrelaxed state, with and without the zones: the
+  // gas farther than the zones' width from both ends is untouched by them.
+  auto zoned = make_engine(zoned_channel({"initial.relaxation_steps=0"}));
+  auto sponge_only = make_engine(damped_channel({"initial.relaxation_steps=0"}));
+  auto plain = make_engine(zoned_channel({"initial.relaxation_steps=0", "sponge.reversible=false", "lateral_zones.reversible=false"}));
+  const auto& zone_terms = zoned->info().terms;
+  CHECK(std::any_of(zone_terms.begin(), zone_terms.end(), [](const std::string& t) {
+    return t.find("lateral relaxation zones") != std::string::npos && t.find("reversible (buffered)") != std::string::npos;
+  }));
+  REQUIRE(plain->info().irreversible_terms.size() == 2);
+  CHECK(plain->info().irreversible_terms[1].find("lateral relaxation zones") != std::string::npos);
+  zoned->advance(1);
+  sponge_only->advance(1);
+  plain->advance(1);
+  const StateRecord a = zoned->export_state(), b = sponge_only->export_state(), c = plain->export_state();
+  auto distance_to_end = [&](std::size_t i) { return std::min(a.x[0][i], 60000.0 - a.x[0][i]); };
+  auto fluid = [&](std::size_t i) { return a.kind[i] == 0; };
+  CHECK(largest_momentum_difference(a, b, [&](std::size_t i) { return fluid(i) && distance_to_end(i) > 8000.0; }) == 0);
+  CHECK(largest_momentum_difference(a, b, [&](std::size_t i) { return fluid(i) && distance_to_end(i) < 4000.0; }) > 0);
+  const int128 against_irreversible = largest_momentum_difference(a, c, fluid);
+  MESSAGE("largest momentum difference, buffered against irreversible zones, one step: ", decimal(against_irreversible));
+  CHECK(against_irreversible <= 3);
+  CHECK(zoned->dissipation().damped_particle_steps > sponge_only->dissipation().damped_particle_steps);
+}
+
+TEST_CASE("a channel with lateral zones and its sponge roundtrips exactly; the irreversible zones do not") {
+  auto engine = make_engine(zoned_channel());
+  const std::uint64_t start = engine->state_hash();
+  engine->save_reference();
+  engine->advance(200);
+  CHECK(engine->dissipation().buffer_bits_total > 0);
+  engine->flip_momenta();
+  engine->advance(200);
+  engine->flip_momenta();
+  CHECK(engine->compare_to_reference().exact);
+  CHECK(engine->state_hash() == start);
+  CHECK(engine->dissipation().buffer_bits_total == 0);
+  auto plain = make_engine(zoned_channel({"sponge.reversible=false", "lateral_zones.reversible=false"}));
+  CHECK(!roundtrip(*plain, 200).exact);
+}
+
+TEST_CASE("lateral zones: restart in the middle gives the uninterrupted hash on one and two threads") {
+  omp_set_num_threads(1);
+  auto one = make_engine(zoned_channel());
+  one->advance(60);
+  omp_set_num_threads(2);
+  auto two = make_engine(zoned_channel());
+  two->advance(30);
+  const StateRecord middle = two->export_state();
+  auto restarted = make_engine(zoned_channel(), EngineStart::restart);
+  restarted->import_state(middle);
+  restarted->advance(30);
+  CHECK(restarted->state_hash() == one->state_hash());
   omp_set_num_threads(1);
 }
 

@@ -284,6 +284,33 @@ TEST_CASE("every key docs/scene-format.md documents is known to the parser in th
   CHECK(made_up.find("material.no_such_key: unknown key") != std::string::npos);
 }
 
+TEST_CASE("lateral zones: a periodic channel, clear of the crest, one reversibility with the sponge") {
+  const std::string trex = read_case(std::filesystem::path(REVSPH_CASES_DIR) / "trex_baseline.toml");
+  const Scene zoned = parse_scene_text(trex, "trex.toml", {"lateral_zones.width=40000.0"});
+  CHECK(zoned.lateral_zones.enabled);
+  CHECK(zoned.lateral_zones.width == 40000.0);
+  CHECK(zoned.lateral_zones.rate == 0.005);
+  CHECK(zoned.lateral_zones.length == 400000.0);
+  CHECK(zoned.lateral_zones.damping_rate(0.0) == doctest::Approx(0.005));
+  CHECK(zoned.lateral_zones.damping_rate(20000.0) == doctest::Approx(0.0025));
+  CHECK(zoned.lateral_zones.damping_rate(390000.0) == doctest::Approx(zoned.lateral_zones.damping_rate(10000.0)));
+  CHECK(zoned.lateral_zones.damping_rate(40000.0) == 0.0);
+  CHECK_FALSE(parse_scene_text(trex, "trex.toml", {}).lateral_zones.enabled);
+  auto refused = [&](const std::vector<std::string>& overrides, const std::string& expected) {
+    const std::string message = error_of(trex, overrides);
+    check_one_line(message);
+    CHECK_MESSAGE(message.find(expected) != std::string::npos, message);
+  };
+  refused({"lateral_zones.width=20000.0", "terrain.crest=30000.0"}, "lateral_zones.width: the zones reach within two terrain half widths of the crest");
+  refused({"lateral_zones.width=120000.0", "terrain.crest=0.0"}, "lateral_zones.width: must lie in (0, a quarter of domain.size along x)");
+  refused({"lateral_zones.width=-1.0"}, "lateral_zones.width: must lie in (0, a quarter");
+  refused({"lateral_zones.rate=2.0"}, "lateral_zones.rate: rate x dt must stay below 1");
+  refused({"lateral_zones.reversible=false"}, "lateral_zones.reversible: must equal sponge.reversible");
+  CHECK(error_of(good + "[lateral_zones]\nwidth = 0.1\n") ==
+        "scene.toml:23: lateral_zones.width: lateral zones need a periodic x axis (domain.periodic)");
+  CHECK(error_of(trex, {"lateral_zones.reversible=false", "sponge.reversible=false"}) == "");
+}
+
 TEST_CASE("an isothermal gas takes material.sound_speed and runs reversibly") {
   const std::string text = replace(replace(good, "eos = \"liquid\"", "eos = \"isothermal\""), "sound_speed = 10.0",
                                    "sound_speed = 10.0\ndensity = 1.0");

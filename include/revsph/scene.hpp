@@ -123,6 +123,8 @@ struct Scene {
   Terrain terrain;
   double flow_velocity = 0.0; // U, m/s
   Sponge sponge;
+  // [lateral_zones]: relaxation toward U at the periodic channel's ends.
+  LateralZones lateral_zones;
 
   std::vector<FluidBlock> fluid;
 

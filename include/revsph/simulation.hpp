@@ -40,7 +40,7 @@ public:
   // Positions and momenta, then the dissipation buffers (when the scene has them).
   std::uint64_t state_hash() override {
     StateHash hash = hash_positions_and_momenta(state_);
-    if (atmosphere_.reversible_sponge.enabled()) atmosphere_.reversible_sponge.mix_into(hash);
+    if (atmosphere_.reversible_damping.enabled()) atmosphere_.reversible_damping.mix_into(hash);
     return hash.value();
   }
   std::vector<std::string> total_momentum() const override { return total_momentum_of(state_); }
@@ -50,7 +50,7 @@ public:
   }
   double max_speed() const override { return max_speed_of(state_, atmosphere_.flow_velocity); }
   double max_speed_seen() const override { return max_speed_seen_; }
-  DissipationReport dissipation() const override { return atmosphere_.reversible_sponge.report(); }
+  DissipationReport dissipation() const override { return atmosphere_.reversible_damping.report(); }
   double wave_mode_amplitude() const override {
     return scene_.wave_mode.enabled ? wave_mode_amplitude_of(state_, scene_) : std::nan("");
   }
@@ -59,11 +59,11 @@ public:
   std::pair<Vector3, Vector3> fluid_bounds() const override { return fluid_bounds_of(state_); }
   void save_reference() override {
     reference_.save(state_);
-    reference_buffers_ = atmosphere_.reversible_sponge;
+    reference_buffers_ = atmosphere_.reversible_damping;
   }
   CompareReport compare_to_reference() override {
     CompareReport report = reference_.compare(state_);
-    report.buffers_differing = atmosphere_.reversible_sponge.particles_differing(reference_buffers_);
+    report.buffers_differing = atmosphere_.reversible_damping.particles_differing(reference_buffers_);
     report.exact = report.exact && report.buffers_differing == 0;
     return report;
   }
@@ -119,7 +119,7 @@ private:
   Atmosphere<Dim, Number> atmosphere_;
   FailureSlot failure_;
   ReferenceState<Dim, Number> reference_;
-  ReversibleSponge<Dim, Number> reference_buffers_; // the buffers at save_reference
+  ReversibleDamping<Dim, Number> reference_buffers_; // the buffers at save_reference
 
   long long steps_ = 0;
   long long signed_steps_ = 0;
@@ -164,8 +164,12 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
     atmosphere_.walls.place(state_, 0.0, 0, dt_);
   }
   atmosphere_.sponge = scene.sponge;
-  // The floating references have no lattice to keep bits of: their sponge is the irreversible one.
-  if (scene.sponge.enabled && scene.sponge.reversible && Traits::is_lattice) atmosphere_.reversible_sponge = ReversibleSponge<Dim, Number>(scene.sponge, state_, dt_);
+  atmosphere_.lateral_zones = scene.lateral_zones;
+  // The floating references have no lattice to keep bits of: their damping is the irreversible one.
+  const bool reversible_damping = (scene.sponge.enabled ? scene.sponge.reversible : scene.lateral_zones.reversible);
+  if ((scene.sponge.enabled || scene.lateral_zones.enabled) && reversible_damping && Traits::is_lattice) {
+    atmosphere_.reversible_damping = ReversibleDamping<Dim, Number>(scene.sponge, scene.lateral_zones, state_, dt_);
+  }
   const std::vector<double> hydrostatic_by_id = std::move(initial->hydrostatic_pressure);
   const std::vector<double> entropy_by_id = std::move(initial->entropy);
   initial.reset();
@@ -194,8 +198,12 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
     atmosphere_.flow_velocity = scene.flow_velocity;
     atmosphere_.walls_moving = scene.terrain.enabled;
   }
-  if (atmosphere_.reversible_sponge.enabled()) info_.terms.push_back(atmosphere_.reversible_sponge.describe(scene.sponge));
-  else if (scene.sponge.enabled) info_.irreversible_terms.push_back(describe_sponge(scene.sponge) + ": irreversible");
+  if (atmosphere_.reversible_damping.enabled()) {
+    for (const std::string& line : atmosphere_.reversible_damping.describe(scene.sponge, scene.lateral_zones)) info_.terms.push_back(line);
+  } else {
+    if (scene.sponge.enabled) info_.irreversible_terms.push_back(describe_sponge(scene.sponge) + ": irreversible");
+    if (scene.lateral_zones.enabled) info_.irreversible_terms.push_back(describe_lateral_zones(scene.lateral_zones) + ": irreversible");
+  }
 
   // The floor: 1e-6 M c^2, about the internal energy of a 0.1% compression
   // of all the fluid; it matters only for scenes that start almost without energy.
@@ -216,7 +224,7 @@ void Simulation<Dim, Number>::relax(long long steps, double damping) {
        << max_speed() << " m/s";
   info_.setup_steps.push_back(text.str());
   // t = 0 is the relaxed state, with empty dissipation buffers.
-  atmosphere_.reversible_sponge.clear();
+  atmosphere_.reversible_damping.clear();
   steps_ = 0;
   signed_steps_ = 0;
   max_speed_seen_ = 0;
@@ -481,14 +489,14 @@ StateRecord Simulation<Dim, Number>::export_state() {
   record.energy_reference = energy_watch_.reference;
   record.energy_scale = energy_watch_.scale;
   export_particles(state_, forces_, scene_, record);
-  atmosphere_.reversible_sponge.export_buffers(record);
+  atmosphere_.reversible_damping.export_buffers(record);
   return record;
 }
 
 template <int Dim, class Number>
 void Simulation<Dim, Number>::import_state(const StateRecord& record) {
   import_particles(state_, info_.lattice, record);
-  atmosphere_.reversible_sponge.import_buffers(record);
+  atmosphere_.reversible_damping.import_buffers(record);
   steps_ = record.steps;
   signed_steps_ = record.signed_steps;
   direction_ = record.direction;

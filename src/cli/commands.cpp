@@ -374,15 +374,15 @@ int command_roundtrip(const CommonOptions& common, const RunOptions& options) {
     if (comparison.exact) {
       std::printf("exact: every integer of the state is back (%lld particles)%s\n",
                   static_cast<long long>(engine.info().fluid_particles + engine.info().wall_particles),
-                  dissipation_turn.buffered ? ", the sponge's buffers empty again" : "");
+                  dissipation_turn.buffered ? ", the damping's buffers empty again" : "");
       if (dissipation_turn.buffered) {
-        std::printf("sponge buffers at the turn: %llu bits in all, at most %llu for one particle, %lld damped particle-steps\n",
+        std::printf("damping buffers at the turn: %llu bits in all, at most %llu for one particle, %lld damped particle-steps\n",
                     static_cast<unsigned long long>(dissipation_turn.buffer_bits_total),
                     static_cast<unsigned long long>(dissipation_turn.buffer_bits_max_particle),
                     dissipation_turn.damped_particle_steps);
       }
     } else if (comparison.particles_differing == 0) {
-      std::printf("NOT exact: every position and momentum is back, but %lld particles' sponge buffers differ\n",
+      std::printf("NOT exact: every position and momentum is back, but %lld particles' damping buffers differ\n",
                   static_cast<long long>(comparison.buffers_differing));
     } else {
       const bool lattice = !is_floating(engine.info().lattice.width);

@@ -3,18 +3,19 @@
 //   after_drift: the prescribed wall motion. The walls are placed by the
 //     step index alone, after every drift at the step's end and after its
 //     undo at the step's start, so a reversed run retraces them.
-//   after_step / before_step: dissipation (the sponge). Forward, the damping
+//   after_step / before_step: dissipation (the sponge and the lateral
+//     zones, one damping). Forward, the damping
 //     S follows the step L. The reversible sponge runs a reversed step
 //     (direction -1, momenta flipped) as L after R S^-1 R (R the flip), the
 //     inverse damping before the step at the positions the forward damping
 //     saw, so that flip, N steps, flip undoes N steps bit for bit, buffers
 //     included. Damping changes momenta only, so the impulses stay valid
-//     for the next kick. The irreversible sponge damps after every step in
+//     for the next kick. The irreversible damping acts after every step in
 //     either direction.
 #pragma once
 
 #include "revsph/atmosphere/conveyed_walls.hpp"
-#include "revsph/atmosphere/reversible_sponge.hpp"
+#include "revsph/atmosphere/reversible_damping.hpp"
 #include "revsph/atmosphere/sponge.hpp"
 #include "revsph/failure.hpp"
 #include "revsph/lattice_state.hpp"
@@ -26,23 +27,24 @@ struct Atmosphere {
   ConveyedWalls<Dim, Number> walls;
   bool walls_moving = false;  // once the flow has started over a terrain
   Sponge sponge;
-  ReversibleSponge<Dim, Number> reversible_sponge; // enabled when the sponge is reversible
+  LateralZones lateral_zones;
+  ReversibleDamping<Dim, Number> reversible_damping; // enabled when the damping is reversible
   double flow_velocity = 0.0; // U, m/s; 0 until the flow starts
 
   void after_drift(LatticeState<Dim, Number>& state, long long walls_signed_step, double dt) const {
     if (walls_moving) walls.place(state, flow_velocity, walls_signed_step, dt);
   }
   void before_step(LatticeState<Dim, Number>& state, int direction, FailureSlot& failure, long long step) {
-    if (direction < 0) reversible_sponge.apply(state, flow_velocity, true, false, failure, step);
+    if (direction < 0) reversible_damping.apply(state, flow_velocity, true, false, failure, step);
   }
   // Takes back before_step (the step after it failed).
   void undo_before_step(LatticeState<Dim, Number>& state, int direction, FailureSlot& failure, long long step) {
-    if (direction < 0) reversible_sponge.apply(state, flow_velocity, true, true, failure, step);
+    if (direction < 0) reversible_damping.apply(state, flow_velocity, true, true, failure, step);
   }
   void after_step(LatticeState<Dim, Number>& state, double dt, int direction, FailureSlot& failure, long long step) {
-    if (!sponge.enabled) return;
-    if (!reversible_sponge.enabled()) apply_rayleigh_sponge(state, sponge, flow_velocity, dt);
-    else if (direction > 0) reversible_sponge.apply(state, flow_velocity, false, false, failure, step);
+    if (!sponge.enabled && !lateral_zones.enabled) return;
+    if (!reversible_damping.enabled()) apply_irreversible_damping(state, sponge, lateral_zones, flow_velocity, dt);
+    else if (direction > 0) reversible_damping.apply(state, flow_velocity, false, false, failure, step);
   }
 };
 

@@ -1,9 +1,10 @@
-// Mountain, background flow and sponge of the stratified-flow scenes
+// Mountain, background flow, sponge and lateral zones of the stratified-flow scenes
 // (T-REX baseline, Doyle et al. 2011).
 #pragma once
 
 #include "revsph/math.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace revsph {
@@ -35,7 +36,7 @@ struct Terrain {
 // Rayleigh damping under the lid, tau(z) = rate sin^2(pi/2 (z - z_b)/(z_t - z_b))
 // for z_b <= z <= z_t, acting on u - U and w (Durran & Klemp 1983).
 // Reversible by default: the bits each damping step removes are kept in
-// per-particle information buffers (reversible_sponge.hpp); with
+// per-particle information buffers (reversible_damping.hpp); with
 // `reversible = false` they are discarded and the scene is not reversible.
 struct Sponge {
   bool enabled = false;
@@ -47,6 +48,31 @@ struct Sponge {
   double damping_rate(double z) const {
     if (!enabled || z <= bottom) return 0.0;
     const double s = std::sin(0.5 * math::pi * std::min(1.0, (z - bottom) / (top - bottom)));
+    return rate * s * s;
+  }
+};
+
+// Relaxation zones at both ends of the periodic channel, tau(x) =
+// rate sin^2(pi/2 (w - d)/w) for d < w, d the distance to the nearer end
+// of [0, length) and w the zone's width, acting on u - U and w like the
+// sponge. The two ends meet across the periodic boundary, so the zones form
+// one band of width 2w where the outflow wraps into the inflow: there the
+// start-up transient and the lee wave train are relaxed toward the
+// undisturbed flow instead of re-entering upstream. Reversible unless
+// `reversible = false`, by the same buffers as the sponge.
+struct LateralZones {
+  bool enabled = false;
+  bool reversible = true;
+  double width = 0.0;  // w, m, at each end
+  double rate = 0.0;   // 1/s at the channel's ends
+  double length = 0.0; // m, the periodic x extent
+
+  double distance_to_end(double x) const { return std::min(x, length - x); }
+  double damping_rate(double x) const {
+    if (!enabled) return 0.0;
+    const double d = distance_to_end(x);
+    if (d >= width) return 0.0;
+    const double s = std::sin(0.5 * math::pi * std::max(0.0, (width - d) / width));
     return rate * s * s;
   }
 };

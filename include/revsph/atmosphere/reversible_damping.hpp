@@ -1,13 +1,17 @@
-// The Rayleigh sponge made reversible: each damped momentum component keeps
-// the bits its damping destroys in an information buffer
-// (information_buffer.hpp), so the damping is a bijection on (p, B).
+// The Rayleigh sponge and the lateral relaxation zones made reversible:
+// each damped momentum component keeps the bits its damping destroys in an
+// information buffer (information_buffer.hpp), so the damping is a
+// bijection on (p, B).
 //
-// Keep factor. n(z) / d with d = 2^32, from a table of n at heights
-// z_k = z_b + k dz (dz a power of two of lattice units, about 1 m), computed
-// once at setup from the sponge's rate profile, and interpolated linearly
-// between entries in integers: no floating point and no libm at run time,
-// so the factor is a function of the integer height alone and the reverse
-// step sees the same factor as the forward one.
+// Keep factor. n / d with d = 2^32 and n = n_z(z) n_x(x) / 2^32 (floor),
+// n_z from a table of the sponge's keep factor at heights z_k = z_b + k dz
+// and n_x from a table of the zones' keep factor at distances k dz from the
+// nearer channel end, dz a power of two of lattice units (about 1 m). Both
+// are computed once at setup from the rate profiles and interpolated
+// linearly between entries in integers: no floating point and no libm at
+// run time, so the factor is a function of the integer position alone and
+// the reverse step sees the same factor as the forward one. Without zones
+// n_x = 2^32 and n = n_z exactly; without a sponge n = n_x.
 //
 // Place in the step. Forward, the damping S follows the leapfrog step L:
 // F = S L. The reversed step (momenta flipped, direction -1) is
@@ -35,32 +39,47 @@
 namespace revsph {
 
 template <int Dim, class Number>
-class ReversibleSponge {
+class ReversibleDamping {
   using Traits = NumberTraits<Number>;
   using State = LatticeState<Dim, Number>;
 
 public:
-  ReversibleSponge() = default;
-  // The table for `sponge` on the state's lattice, and empty buffers for
-  // every particle (by id: a buffer stays with its particle through sorts).
-  ReversibleSponge(const Sponge& sponge, const State& state, double dt) {
-    if (!sponge.enabled) return;
+  ReversibleDamping() = default;
+  // The tables for `sponge` and `zones` (either may be disabled) on the
+  // state's lattice, and empty buffers for every particle (by id: a buffer
+  // stays with its particle through sorts).
+  ReversibleDamping(const Sponge& sponge, const LateralZones& zones, const State& state, double dt) {
+    if (!sponge.enabled && !zones.enabled) return;
     enabled_ = true;
     // dz: the power of two of lattice units nearest to 1 m (at least 1).
     const int exponent = std::max(0, static_cast<int>(std::lround(std::log2(1.0 / state.position_quantum))));
     shift_ = std::min(exponent, 62);
     const double dz = std::ldexp(state.position_quantum, shift_);
-    bottom_ = static_cast<int128>(std::floor((sponge.bottom - state.box_lower[Dim - 1]) / state.position_quantum));
-    const double bottom = static_cast<double>(bottom_) * state.position_quantum; // m above the box's lower edge
-    const auto entries = static_cast<std::size_t>(std::ceil((sponge.top - state.box_lower[Dim - 1] - bottom) / dz)) + 2;
-    numerator_.resize(entries);
-    for (std::size_t k = 0; k < entries; ++k) {
-      const double z = state.box_lower[Dim - 1] + bottom + static_cast<double>(k) * dz;
-      numerator_[k] = keep_factor_numerator(sponge.damping_rate(z) * dt);
+    if (sponge.enabled) {
+      bottom_ = static_cast<int128>(std::floor((sponge.bottom - state.box_lower[Dim - 1]) / state.position_quantum));
+      const double bottom = static_cast<double>(bottom_) * state.position_quantum; // m above the box's lower edge
+      const auto entries = static_cast<std::size_t>(std::ceil((sponge.top - state.box_lower[Dim - 1] - bottom) / dz)) + 2;
+      numerator_.resize(entries);
+      for (std::size_t k = 0; k < entries; ++k) {
+        const double z = state.box_lower[Dim - 1] + bottom + static_cast<double>(k) * dz;
+        numerator_[k] = keep_factor_numerator(sponge.damping_rate(z) * dt);
+      }
+      // The profile must not damp less with height (the interpolation is
+      // written for a falling n).
+      for (std::size_t k = 1; k < entries; ++k) numerator_[k] = std::min(numerator_[k], numerator_[k - 1]);
     }
-    // The profile must not damp less with height (the interpolation is
-    // written for a falling n).
-    for (std::size_t k = 1; k < entries; ++k) numerator_[k] = std::min(numerator_[k], numerator_[k - 1]);
+    if (zones.enabled) {
+      if constexpr (Traits::is_lattice) extent_x_ = Traits::widen(state.geometry.extent[0]);
+      const auto entries = static_cast<std::size_t>(std::ceil(zones.width / dz)) + 2;
+      numerator_x_.resize(entries);
+      for (std::size_t k = 0; k < entries; ++k) {
+        const double distance = static_cast<double>(k) * dz; // from the nearer end, m
+        numerator_x_[k] = keep_factor_numerator(zones.damping_rate(distance) * dt);
+      }
+      // The zones must not damp more away from the ends (the interpolation
+      // is written for a rising n).
+      for (std::size_t k = 1; k < entries; ++k) numerator_x_[k] = std::max(numerator_x_[k], numerator_x_[k - 1]);
+    }
     buffer_x_.resize(state.size());
     buffer_z_.resize(state.size());
     done_.resize(state.size());
@@ -68,9 +87,9 @@ public:
 
   bool enabled() const { return enabled_; }
 
-  // n of the keep factor n / 2^32 at lattice height q_z.
+  // n of the sponge's keep factor n / 2^32 at lattice height q_z.
   std::uint64_t numerator_at(int128 height) const {
-    if (height <= bottom_) return keep_factor_denominator;
+    if (numerator_.empty() || height <= bottom_) return keep_factor_denominator;
     const auto offset = static_cast<std::uint64_t>(height - bottom_);
     const std::size_t k = static_cast<std::size_t>(offset >> shift_);
     if (k + 1 >= numerator_.size()) return numerator_.back();
@@ -78,6 +97,27 @@ public:
     const std::uint64_t fall = numerator_[k] - numerator_[k + 1];
     const auto step = static_cast<std::uint64_t>((static_cast<uint128>(fall) * fraction) >> shift_);
     return numerator_[k] - step;
+  }
+
+  // n of the zones' keep factor n / 2^32 at lattice x position q_x in [0, extent).
+  std::uint64_t zone_numerator_at(int128 position) const {
+    if (numerator_x_.empty()) return keep_factor_denominator;
+    const int128 distance = std::min(position, extent_x_ - position);
+    const auto offset = static_cast<std::uint64_t>(std::max<int128>(distance, 0));
+    const std::size_t k = static_cast<std::size_t>(offset >> shift_);
+    if (k + 1 >= numerator_x_.size()) return keep_factor_denominator;
+    const std::uint64_t fraction = offset & ((std::uint64_t(1) << shift_) - 1);
+    const std::uint64_t rise = numerator_x_[k + 1] - numerator_x_[k];
+    const auto step = static_cast<std::uint64_t>((static_cast<uint128>(rise) * fraction) >> shift_);
+    return numerator_x_[k] + step;
+  }
+
+  // n of the combined keep factor n / 2^32 of the particle in slot a.
+  std::uint64_t keep_numerator(const State& state, std::size_t a) const {
+    const std::uint64_t height = numerator_at(Traits::widen(state.particles.position[Dim - 1][a]));
+    const std::uint64_t lateral = zone_numerator_at(Traits::widen(state.particles.position[0][a]));
+    if (lateral == keep_factor_denominator) return height;
+    return static_cast<std::uint64_t>((static_cast<uint128>(height) * lateral) >> 32);
   }
 
   // One application to every fluid particle in the layer. Forward (after
@@ -104,7 +144,7 @@ private:
     for (std::size_t a = 0; a < count; ++a) {
       done_[a] = 0;
       if (particles.kind[a] != Kind::fluid) continue;
-      const std::uint64_t n = numerator_at(Traits::widen(particles.position[Dim - 1][a]));
+      const std::uint64_t n = keep_numerator(state, a);
       if (n == keep_factor_denominator) continue;
       const std::uint32_t id = particles.id[a];
       const Number reference = reference_of(state, a, flow_velocity);
@@ -114,18 +154,18 @@ private:
       bool x_done = false;
       try {
         if (!exchange(particles.momentum[0][a], reference, buffer_x_[id], n, reversed, unsqueezing)) {
-          failure.record(id, "lattice overflow in the reversible sponge");
+          failure.record(id, "lattice overflow in the reversible damping");
           continue;
         }
         x_done = true;
         if (!exchange(particles.momentum[Dim - 1][a], Number(0), buffer_z_[id], n, reversed, unsqueezing)) {
           exchange(particles.momentum[0][a], reference, buffer_x_[id], n, reversed, !unsqueezing);
-          failure.record(id, "lattice overflow in the reversible sponge");
+          failure.record(id, "lattice overflow in the reversible damping");
           continue;
         }
       } catch (const std::bad_alloc&) {
         if (x_done) exchange(particles.momentum[0][a], reference, buffer_x_[id], n, reversed, !unsqueezing);
-        failure.record(id, "out of memory for the reversible sponge's buffers");
+        failure.record(id, "out of memory for the reversible damping's buffers");
         continue;
       }
       done_[a] = 1;
@@ -135,7 +175,7 @@ private:
 #pragma omp parallel for schedule(static)
       for (std::size_t a = 0; a < count; ++a) {
         if (!done_[a]) continue;
-        const std::uint64_t n = numerator_at(Traits::widen(particles.position[Dim - 1][a]));
+        const std::uint64_t n = keep_numerator(state, a);
         const std::uint32_t id = particles.id[a];
         exchange(particles.momentum[Dim - 1][a], Number(0), buffer_z_[id], n, reversed, !unsqueezing);
         exchange(particles.momentum[0][a], reference_of(state, a, flow_velocity), buffer_x_[id], n, reversed, !unsqueezing);
@@ -176,7 +216,7 @@ public:
   }
 
   // Particles whose buffers differ from those of `other` (the same scene).
-  std::int64_t particles_differing(const ReversibleSponge& other) const {
+  std::int64_t particles_differing(const ReversibleDamping& other) const {
     std::int64_t differing = 0;
     for (std::size_t id = 0; id < buffer_x_.size(); ++id) {
       const bool same = id < other.buffer_x_.size() && buffer_x_[id] == other.buffer_x_[id] && buffer_z_[id] == other.buffer_z_[id];
@@ -218,11 +258,14 @@ public:
   std::vector<InformationBuffer>& buffers_x() { return buffer_x_; }
   std::vector<InformationBuffer>& buffers_z() { return buffer_z_; }
 
-  std::string describe(const Sponge& sponge) const {
-    std::ostringstream text;
-    text << describe_sponge(sponge) << ": reversible (buffered), keep factor n(z)/2^32 tabulated every "
-         << std::ldexp(1.0, shift_) << " lattice units";
-    return text.str();
+  // The lines `info` lists the damping under, among the reversible terms.
+  std::vector<std::string> describe(const Sponge& sponge, const LateralZones& zones) const {
+    std::vector<std::string> lines;
+    std::ostringstream table;
+    table << ": reversible (buffered), keep factor n/2^32 tabulated every " << std::ldexp(1.0, shift_) << " lattice units";
+    if (sponge.enabled) lines.push_back(describe_sponge(sponge) + table.str());
+    if (zones.enabled) lines.push_back(describe_lateral_zones(zones) + table.str());
+    return lines;
   }
 
 private:
@@ -255,7 +298,9 @@ private:
   bool enabled_ = false;
   int shift_ = 0;            // dz = 2^shift lattice units
   int128 bottom_ = 0;        // lattice height of z_b
-  std::vector<std::uint64_t> numerator_; // n at z_b + k dz
+  std::vector<std::uint64_t> numerator_; // the sponge's n at z_b + k dz (empty: no sponge)
+  int128 extent_x_ = 0;      // the periodic x extent, lattice units
+  std::vector<std::uint64_t> numerator_x_; // the zones' n at k dz from the nearer end (empty: no zones)
   std::vector<InformationBuffer> buffer_x_, buffer_z_; // by id
   std::vector<std::uint8_t> done_; // by slot: applied in the current call (for the undo of a failing one)
   long long damped_particle_steps_ = 0;
