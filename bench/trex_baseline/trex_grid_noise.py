@@ -4,6 +4,8 @@ snapshot of a run folder, the rms of w_a minus the mean w of its
 neighbours within 1.5 dr (what a smooth wave field does not have), over the
 gas 1-19 km up, for the whole channel and away from the ridge (more than 80 km
 from the crest, where linear theory's w stays below 0.02 m/s), in m/s; beside it the plain rms w of the same particles.
+With lateral relaxation zones, two more columns: the same far-field noise
+and rms w outside the zones (from 80 km off the crest to their inner edges).
 
     PYTHONPATH=tools /usr/bin/python3 bench/trex_baseline/trex_grid_noise.py RUN_DIR [RUN_DIR ...] [--every 2]
         [--plot PNG --at HOURS]
@@ -80,6 +82,14 @@ def snapshots(run):
     return paths, scene["particles"]["spacing"], scene["domain"]["size"][0], scene["terrain"]["crest"]
 
 
+def zone_inner_edge(run):
+    """Distance from the crest to the lateral zones' inner edges, m; None without zones."""
+    paths, _, period, _ = snapshots(run)
+    with h5py.File(paths[0], "r") as f:
+        zones = scene_of(f).get("lateral_zones")
+    return None if zones is None else 0.5 * period - zones.get("width", 0.1 * period)
+
+
 def plot(runs, hours, path):
     import matplotlib
     matplotlib.use("Agg")
@@ -118,15 +128,21 @@ def main():
                 scene = scene_of(f)
             disorder(paths[::args.every], scene["kernel"].get("type", "wendland_c2"), scene["kernel"]["support"] * spacing, period, crest)
             continue
-        print("t_h,noise_all,noise_far,rms_w_all,rms_w_far (m/s)")
+        inner_edge = zone_inner_edge(run)
+        zoned = "" if inner_edge is None else ",noise_far_outside_zones,rms_w_far_outside_zones"
+        print(f"t_h,noise_all,noise_far,rms_w_all,rms_w_far{zoned} (m/s)")
         for path in paths[::args.every]:
             x, v, _, time = read_snapshot(path)
             noise = grid_noise(x, v[:, 1], spacing, period)
             height = (x[:, 1] > 1000.0) & (x[:, 1] < 19000.0)
             far = height & (np.abs(wrap(x[:, 0] - crest, period)) > 80000.0)
             rms = lambda a, m: float(np.sqrt(np.mean(a[m] ** 2)))
-            print(f"{time / 3600:.2f},{rms(noise, height):.4f},{rms(noise, far):.4f},{rms(v[:, 1], height):.4f},"
-                  f"{rms(v[:, 1], far):.4f}")
+            line = (f"{time / 3600:.2f},{rms(noise, height):.4f},{rms(noise, far):.4f},{rms(v[:, 1], height):.4f},"
+                    f"{rms(v[:, 1], far):.4f}")
+            if inner_edge is not None:
+                outside = far & (np.abs(wrap(x[:, 0] - crest, period)) < inner_edge)
+                line += f",{rms(noise, outside):.4f},{rms(v[:, 1], outside):.4f}"
+            print(line)
 
 
 if __name__ == "__main__":
