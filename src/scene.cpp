@@ -268,6 +268,8 @@ void read_sph(const SceneDocument& reader, Scene& scene) {
   SectionReader sph = reader.section("sph");
   std::string density_text = sph.text("density", "summation");
   if (!parse_density_method(density_text, scene.density_method)) sph.fail("density", "unknown density method '" + density_text + "' (summation, continuity)");
+  scene.viscosity = sph.number("viscosity", 0.0);
+  if (scene.viscosity < 0) sph.fail("viscosity", "must not be negative (0 switches it off)");
   sph.reject_unknown_keys();
 }
 
@@ -604,6 +606,19 @@ void check_across_sections(const SceneDocument& reader, Scene& scene) {
   }
   if (scene.lattice.position_resolution > 0.01 * scene.spacing) {
     reader.section("lattice").fail("position_resolution", "must be finer than 1% of the particle spacing");
+  }
+  if (scene.viscosity > 0) {
+    SectionReader sph = reader.section("sph");
+    if (dim != 2) sph.fail("viscosity", "the reversible viscosity is implemented for 2D scenes only");
+    if (!scene.lattice.width_automatic && is_floating(scene.lattice.width)) {
+      sph.fail("viscosity", "needs a lattice width: the floating references have no bits to keep");
+    }
+    if (scene.sponge.enabled || scene.lateral_zones.enabled) {
+      sph.fail("viscosity", "cannot be combined with a sponge or lateral zones");
+    }
+    if (scene.viscosity * scene.signal_speed() * scene.time_step() / scene.support_radius() >= 0.5) {
+      sph.fail("viscosity", "alpha c dt / R must stay below 0.5");
+    }
   }
 }
 

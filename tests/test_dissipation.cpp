@@ -207,4 +207,80 @@ TEST_CASE("lateral zones: restart in the middle gives the uninterrupted hash on 
   omp_set_num_threads(1);
 }
 
+TEST_CASE("the pair viscosity keeps total momentum to the bit, changes nothing at alpha = 0, and info lists it") {
+  // One step from the same state with and without the viscosity: positions
+  // agree (it acts after the drift), the momenta differ, their sum does not.
+  auto viscous = make_engine(case_scene("dam_break_coarse", {"sph.viscosity=0.5"}));
+  auto inviscid = make_engine(case_scene("dam_break_coarse", {}));
+  const auto& terms = viscous->info().terms;
+  CHECK(std::any_of(terms.begin(), terms.end(), [](const std::string& t) {
+    return t.find("pairwise artificial viscosity") != std::string::npos && t.find("reversible (buffered)") != std::string::npos;
+  }));
+  CHECK(viscous->info().irreversible_terms.empty());
+  viscous->advance(1);
+  inviscid->advance(1);
+  const StateRecord a = viscous->export_state(), b = inviscid->export_state();
+  CHECK(a.position[0] == b.position[0]);
+  CHECK(a.position[1] == b.position[1]);
+  CHECK(largest_momentum_difference(a, b, [](std::size_t) { return true; }) > 0);
+  for (int axis = 0; axis < 2; ++axis) {
+    int128 sum_a = 0, sum_b = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      sum_a += a.momentum[axis][i];
+      sum_b += b.momentum[axis][i];
+    }
+    CHECK(decimal(sum_a) == decimal(sum_b));
+  }
+  CHECK(viscous->dissipation().buffer_bits_total > 0);
+  auto off = make_engine(case_scene("dam_break_coarse", {"sph.viscosity=0.0"}));
+  off->advance(1);
+  CHECK(off->state_hash() == inviscid->state_hash());
+}
+
+TEST_CASE("a viscous dam break roundtrips exactly at every width that holds it, the same on one and two threads") {
+  for (const std::string width : {"int64", "checked128"}) {
+    CAPTURE(width);
+    auto engine = make_engine(case_scene("dam_break_coarse", {"sph.viscosity=0.5", "lattice.width=" + width}));
+    const std::uint64_t start = engine->state_hash();
+    engine->save_reference();
+    engine->advance(150);
+    const DissipationReport damped = engine->dissipation();
+    MESSAGE(width, ": after 150 viscous steps ", damped.buffer_bits_total, " buffer bits in all, at most ",
+            damped.buffer_bits_max_particle, " for one particle, ", damped.damped_particle_steps, " damped pair-steps");
+    CHECK(damped.buffer_bits_total > 0);
+    engine->flip_momenta();
+    engine->advance(150);
+    engine->flip_momenta();
+    CHECK(engine->compare_to_reference().exact);
+    CHECK(engine->state_hash() == start);
+    CHECK(engine->dissipation().buffer_bits_total == 0);
+  }
+  omp_set_num_threads(1);
+  auto one = make_engine(case_scene("dam_break_coarse", {"sph.viscosity=0.5"}));
+  one->advance(60);
+  omp_set_num_threads(2);
+  auto two = make_engine(case_scene("dam_break_coarse", {"sph.viscosity=0.5"}));
+  two->advance(30);
+  const StateRecord middle = two->export_state();
+  auto restarted = make_engine(case_scene("dam_break_coarse", {"sph.viscosity=0.5"}), EngineStart::restart);
+  restarted->import_state(middle);
+  restarted->advance(30);
+  CHECK(restarted->state_hash() == one->state_hash());
+  two->advance(30);
+  CHECK(two->state_hash() == one->state_hash());
+  omp_set_num_threads(1);
+  // Control: the same roundtrip with its buffers emptied at the turn does not come back.
+  auto forgetful = make_engine(case_scene("dam_break_coarse", {"sph.viscosity=0.5"}));
+  forgetful->save_reference();
+  forgetful->advance(150);
+  StateRecord turn = forgetful->export_state();
+  for (auto& buffer : turn.sponge_buffer_x) buffer = InformationBuffer();
+  for (auto& buffer : turn.sponge_buffer_z) buffer = InformationBuffer();
+  forgetful->import_state(turn);
+  forgetful->flip_momenta();
+  forgetful->advance(150);
+  forgetful->flip_momenta();
+  CHECK_FALSE(forgetful->compare_to_reference().exact);
+}
+
 } // TEST_SUITE

@@ -62,6 +62,9 @@ struct Scene {
   // [sph]: density as a function of the positions (summation, the
   // symplectic form) or as a state variable (continuity, classical WCSPH).
   DensityMethod density_method = DensityMethod::summation;
+  // [sph] viscosity: alpha of the reversible pairwise artificial viscosity
+  // (pair_viscosity.hpp); 0 switches it off.
+  double viscosity = 0.0;
 
   // [material]
   Eos eos;

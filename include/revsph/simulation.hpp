@@ -18,6 +18,7 @@
 #include "revsph/integrator.hpp"
 #include "revsph/lattice_setup.hpp"
 #include "revsph/lattice_state.hpp"
+#include "revsph/pair_viscosity.hpp"
 #include "revsph/setup.hpp"
 #include "revsph/state_record.hpp"
 #include "revsph/terms/continuity.hpp"
@@ -83,6 +84,15 @@ private:
   // these positions.
   void compute_forces(double kick, bool sorted = false) { forces_.evaluate(state_, kick, sorted, failure_, steps_); }
   void compute_forces() { compute_forces(kick_scale_.front()); }
+  // The pair viscosity at the dissipation site (see step()).
+  void apply_viscosity(bool reversed, bool inverse, FailureSlot& failure) {
+    if constexpr (Dim == 2) {
+      if (!viscosity_.enabled()) return;
+      auto& damping = atmosphere_.reversible_damping;
+      viscosity_.apply(state_, {&damping.buffers_x(), &damping.buffers_z()}, reversed, inverse, damping.damped_steps(),
+                       failure, steps_);
+    }
+  }
   void ensure_forces() {
     if (!state_.impulses_valid) compute_forces();
   }
@@ -117,6 +127,7 @@ private:
   LatticeState<Dim, Number> state_;
   Forces<Dim, Number> forces_;
   Atmosphere<Dim, Number> atmosphere_;
+  PairViscosity<Dim, Number> viscosity_; // holds its buffers in atmosphere_.reversible_damping
   FailureSlot failure_;
   ReferenceState<Dim, Number> reference_;
   ReversibleDamping<Dim, Number> reference_buffers_; // the buffers at save_reference
@@ -169,6 +180,13 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
   const bool reversible_damping = (scene.sponge.enabled ? scene.sponge.reversible : scene.lateral_zones.reversible);
   if ((scene.sponge.enabled || scene.lateral_zones.enabled) && reversible_damping && Traits::is_lattice) {
     atmosphere_.reversible_damping = ReversibleDamping<Dim, Number>(scene.sponge, scene.lateral_zones, state_, dt_);
+  }
+  if (scene.viscosity > 0) {
+    if (!Traits::is_lattice || Dim != 2) throw InputError("sph.viscosity: needs a 2D scene on a lattice width");
+    viscosity_ = PairViscosity<Dim, Number>(scene.viscosity, scene.kernel, scene.support_radius(), scene.signal_speed(),
+                                            std::pow(scene.spacing, Dim), dt_);
+    atmosphere_.reversible_damping.hold_buffers(state_.size());
+    info_.terms.push_back(viscosity_.describe());
   }
   const std::vector<double> hydrostatic_by_id = std::move(initial->hydrostatic_pressure);
   const std::vector<double> entropy_by_id = std::move(initial->entropy);
@@ -366,7 +384,10 @@ template <int Dim, class Number>
 void Simulation<Dim, Number>::step() {
   // The impulses at hand are those for kick_scale_[0] at the current q.
   const bool continuity = state_.continuity;
+  // Dissipation is at most one of the atmosphere's damping and the pair
+  // viscosity (the scene reader refuses both together).
   atmosphere_.before_step(state_, direction_, failure_, steps_);
+  if (direction_ < 0) apply_viscosity(true, false, failure_);
   int operations_done = 0;
   try {
     kick();
@@ -396,10 +417,12 @@ void Simulation<Dim, Number>::step() {
     // next step's first kick (dissipation changes momenta only). A failing
     // damping has taken itself back.
     atmosphere_.after_step(state_, dt_, direction_, failure_, steps_);
+    if (direction_ > 0) apply_viscosity(false, false, failure_);
   } catch (const RunFailure&) {
     // Back to the state at the start of the step (the last good data).
     undo(operations_done);
     FailureSlot unused;
+    if (direction_ < 0) apply_viscosity(true, true, unused);
     atmosphere_.undo_before_step(state_, direction_, unused, steps_);
     throw;
   }

@@ -87,6 +87,19 @@ public:
 
   bool enabled() const { return enabled_; }
 
+  // Empty buffers for every particle without a sponge or zones: the
+  // buffers of the other reversible dissipation (pair_viscosity.hpp).
+  void hold_buffers(std::size_t count) {
+    if (enabled_) return;
+    enabled_ = true;
+    buffer_x_.resize(count);
+    buffer_z_.resize(count);
+    done_.resize(count);
+  }
+  // The count the report gives as damped particle-steps; other reversible
+  // dissipation adds its own damped steps to it.
+  long long& damped_steps() { return damped_particle_steps_; }
+
   // n of the sponge's keep factor n / 2^32 at lattice height q_z.
   std::uint64_t numerator_at(int128 height) const {
     if (numerator_.empty() || height <= bottom_) return keep_factor_denominator;
