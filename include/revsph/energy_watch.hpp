@@ -2,11 +2,14 @@
 // the integrator's error, so a relative change well above that error means
 // the time step is past the stability edge: the run is stopped before the
 // blow-up reaches NaN, an overflow or a particle leaving the box. Read-only:
-// it never changes the state, only whether the run goes on.
+// it never changes the state, only whether the run goes on. A scene with a
+// dissipative term by design (the pair viscosity) loses energy on purpose:
+// there only a rise above E0 counts.
 #pragma once
 
 #include "revsph/engine.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -21,6 +24,7 @@ struct EnergyWatch {
   double scale = 0;         // J, what the change is relative to
   double largest = 0;       // largest relative change seen at a check
   long long last_good = 0;  // steps_done at the last check within tolerance
+  bool dissipative = false; // count only rises of the energy
 
   bool enabled() const { return tolerance > 0; }
   // E0 and the scale: the sum of the magnitudes of E0's parts (so parts of
@@ -42,9 +46,11 @@ struct EnergyWatch {
     last_good = steps_done;
   }
   bool due(long long steps_done) const { return enabled() && every > 0 && steps_done % every == 0; }
-  // |E - E0| / scale, remembered when it is the largest so far.
+  // |E - E0| / scale (dissipative: max(E - E0, 0) / scale), remembered
+  // when it is the largest so far.
   double change(double total) {
-    const double relative = std::fabs(total - reference) / scale;
+    const double rise = dissipative ? std::max(total - reference, 0.0) : std::fabs(total - reference);
+    const double relative = std::isnan(total) ? total : rise / scale;
     if (!(relative <= largest)) largest = relative; // NaN sticks
     return relative;
   }

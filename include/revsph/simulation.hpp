@@ -228,6 +228,7 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
   energy_floor_ = 1e-6 * fluid_mass_of(state_) * scene.signal_speed() * scene.signal_speed();
   energy_watch_.tolerance = scene.energy_tolerance;
   energy_watch_.every = scene.energy_check_every;
+  energy_watch_.dissipative = scene.viscosity > 0;
   energy_watch_.start(energy(), energy_floor_, steps_);
 }
 
