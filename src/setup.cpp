@@ -62,32 +62,30 @@ double hydrostatic_pressure(const Scene& scene, const Vector3& x, double margin)
   return pressure;
 }
 
-} // namespace
-
-InitialParticles generate_particles(const Scene& scene) {
-  const int dim = scene.dimension;
-  InitialParticles result;
+// The lattice sites of the box: per axis the site coordinates and whether
+// each lies in the wall band outside the box.
+struct SiteGrid {
   std::array<std::vector<double>, 3> sites;
   std::array<std::vector<bool>, 3> outside;
-  for (int axis = 0; axis < dim; ++axis) {
-    sites[axis] = axis_sites(scene.size[axis], scene.spacing, !scene.periodic[axis], scene.wall_layers, outside[axis]);
-  }
-  double volume = 1.0;
-  for (int axis = 0; axis < dim; ++axis) volume *= scene.spacing;
-  const double mass = scene.density * volume;
-
-  std::mt19937_64 random(scene.seed);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  const double margin = (scene.wall_layers + 1) * scene.spacing;
-
-  std::array<std::size_t, 3> index{0, 0, 0};
   std::array<std::size_t, 3> count{1, 1, 1};
-  for (int axis = 0; axis < dim; ++axis) count[axis] = sites[axis].size();
-  const std::size_t total = count[0] * count[1] * count[2];
+
+  std::size_t total() const { return count[0] * count[1] * count[2]; }
+};
+
+SiteGrid site_grid(const Scene& scene) {
+  SiteGrid grid;
+  for (int axis = 0; axis < scene.dimension; ++axis) {
+    grid.sites[axis] = axis_sites(scene.size[axis], scene.spacing, !scene.periodic[axis], scene.wall_layers, grid.outside[axis]);
+    grid.count[axis] = grid.sites[axis].size();
+  }
+  return grid;
+}
+
+// Room for every site at once: no regrowth copies, and the pages of sites
+// that hold no particle are never touched.
+void reserve_sites(const Scene& scene, std::size_t total, InitialParticles& result) {
   const bool moving = scene.initial_velocity != InitialVelocity::rest;
-  // Room for every site at once: no regrowth copies, and the pages of sites
-  // that hold no particle are never touched.
-  for (int axis = 0; axis < dim; ++axis) {
+  for (int axis = 0; axis < scene.dimension; ++axis) {
     result.position[axis].reserve(total);
     if (moving) result.velocity[axis].reserve(total);
   }
@@ -95,33 +93,106 @@ InitialParticles generate_particles(const Scene& scene) {
   result.kind.reserve(total);
   if (scene.isothermal_atmosphere) result.entropy.reserve(total);
   if (scene.hydrostatic) result.hydrostatic_pressure.reserve(total);
+}
+
+// Over terrain the column is squeezed between the ground h(x) and the lid:
+// z -> z + h(x)(1 - z/D); the ground's wall layers follow h(x). Moves x,
+// tells whether the site is under the ground, returns the squeeze of the
+// column's volume (1 without terrain).
+double follow_terrain(const Scene& scene, Vector3& x, bool& under_ground) {
+  under_ground = false;
+  if (!scene.terrain.enabled) return 1.0;
+  const int up = scene.dimension - 1;
+  const double depth = scene.size[up];
+  const double h = scene.terrain.elevation(x[0]);
+  under_ground = x[up] < 0;
+  if (under_ground) {
+    x[up] += h;
+  } else if (x[up] < depth) {
+    x[up] += h * (1.0 - x[up] / depth);
+    return 1.0 - h / depth;
+  }
+  return 1.0;
+}
+
+// The starting velocity of a fluid particle at x (random draws from
+// `random`, in the order the sites are visited).
+Vector3 initial_velocity(const Scene& scene, const Vector3& x, std::mt19937_64& random,
+                         std::uniform_real_distribution<double>& unit) {
+  Vector3 v{0, 0, 0};
+  if (scene.initial_velocity == InitialVelocity::uniform) v = scene.uniform_velocity;
+  if (scene.initial_velocity == InitialVelocity::random) {
+    for (int axis = 0; axis < scene.dimension; ++axis) v[axis] = scene.velocity_amplitude * unit(random);
+  }
+  if (scene.initial_velocity == InitialVelocity::taylor_green) {
+    const double kx = 2.0 * math::pi / scene.size[0];
+    const double ky = 2.0 * math::pi / scene.size[1];
+    v[0] = scene.velocity_amplitude * std::sin(kx * x[0]) * std::cos(ky * x[1]);
+    v[1] = -scene.velocity_amplitude * std::cos(kx * x[0]) * std::sin(ky * x[1]);
+  }
+  // A standing sound wave at its velocity maximum: density starts uniform,
+  // so the wave is the single mode u = A sin(kx) cos(omega t).
+  if (scene.initial_velocity == InitialVelocity::sound_wave) {
+    v[0] = scene.velocity_amplitude * std::sin(2.0 * math::pi / scene.size[0] * x[0]);
+  }
+  return v;
+}
+
+// What every particle of the scene shares: the site volume, the uniform
+// mass and the margin beside a block where walls take its pressure.
+struct SiteConstants {
+  double volume = 1.0;
+  double mass = 0;
+  double margin = 0;
+};
+
+void append_particle(const Scene& scene, const SiteConstants& constants, const Vector3& x, const Vector3& v, bool is_wall,
+                     bool under_ground, double squeeze, InitialParticles& result) {
+  const int dim = scene.dimension;
+  for (int axis = 0; axis < dim; ++axis) {
+    result.position[axis].push_back(x[axis]);
+    if (scene.initial_velocity != InitialVelocity::rest) result.velocity[axis].push_back(v[axis]);
+  }
+  if (scene.isothermal_atmosphere) {
+    const double z = x[dim - 1];
+    const double rho = scene.atmosphere_density(z);
+    result.mass.push_back(rho * constants.volume * squeeze);
+    result.entropy.push_back(scene.atmosphere_pressure(z) / std::pow(rho, scene.eos.gamma));
+  } else {
+    result.mass.push_back(constants.mass);
+  }
+  result.kind.push_back(is_wall ? Kind::wall : Kind::fluid);
+  if (scene.terrain.enabled) result.conveyed.push_back(under_ground);
+  if (scene.hydrostatic) result.hydrostatic_pressure.push_back(hydrostatic_pressure(scene, x, constants.margin));
+}
+
+} // namespace
+
+InitialParticles generate_particles(const Scene& scene) {
+  const int dim = scene.dimension;
+  InitialParticles result;
+  const SiteGrid grid = site_grid(scene);
+  SiteConstants constants;
+  for (int axis = 0; axis < dim; ++axis) constants.volume *= scene.spacing;
+  constants.mass = scene.density * constants.volume;
+  constants.margin = (scene.wall_layers + 1) * scene.spacing;
+
+  std::mt19937_64 random(scene.seed);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const std::size_t total = grid.total();
+  reserve_sites(scene, total, result);
   for (std::size_t linear = 0; linear < total; ++linear) {
     std::size_t rest = linear;
-    for (int axis = 0; axis < dim; ++axis) {
-      index[axis] = rest % count[axis];
-      rest /= count[axis];
-    }
     Vector3 x{0, 0, 0};
     bool is_wall = false;
     for (int axis = 0; axis < dim; ++axis) {
-      x[axis] = sites[axis][index[axis]];
-      is_wall |= outside[axis][index[axis]];
+      const std::size_t index = rest % grid.count[axis];
+      rest /= grid.count[axis];
+      x[axis] = grid.sites[axis][index];
+      is_wall |= grid.outside[axis][index];
     }
-    // Over terrain the column is squeezed between the ground h(x) and the
-    // lid: z -> z + h(x)(1 - z/D); the ground's wall layers follow h(x).
-    double squeeze = 1.0;
     bool under_ground = false;
-    if (scene.terrain.enabled) {
-      const int up = dim - 1;
-      const double depth = scene.size[up];
-      const double h = scene.terrain.elevation(x[0]);
-      under_ground = x[up] < 0;
-      if (under_ground) x[up] += h;
-      else if (x[up] < depth) {
-        x[up] += h * (1.0 - x[up] / depth);
-        squeeze = 1.0 - h / depth;
-      }
-    }
+    const double squeeze = follow_terrain(scene, x, under_ground);
     bool is_fluid = false;
     if (!is_wall) {
       for (const auto& block : scene.fluid) is_fluid |= inside_block(x, block, dim);
@@ -130,39 +201,8 @@ InitialParticles generate_particles(const Scene& scene) {
         for (int axis = 0; axis < dim; ++axis) x[axis] += scene.jitter * scene.spacing * unit(random);
       }
     }
-    Vector3 v{0, 0, 0};
-    if (is_fluid) {
-      if (scene.initial_velocity == InitialVelocity::uniform) v = scene.uniform_velocity;
-      if (scene.initial_velocity == InitialVelocity::random) {
-        for (int axis = 0; axis < dim; ++axis) v[axis] = scene.velocity_amplitude * unit(random);
-      }
-      if (scene.initial_velocity == InitialVelocity::taylor_green) {
-        const double kx = 2.0 * math::pi / scene.size[0];
-        const double ky = 2.0 * math::pi / scene.size[1];
-        v[0] = scene.velocity_amplitude * std::sin(kx * x[0]) * std::cos(ky * x[1]);
-        v[1] = -scene.velocity_amplitude * std::cos(kx * x[0]) * std::sin(ky * x[1]);
-      }
-      // A standing sound wave at its velocity maximum: density starts
-      // uniform, so the wave is the single mode u = A sin(kx) cos(omega t).
-      if (scene.initial_velocity == InitialVelocity::sound_wave) {
-        v[0] = scene.velocity_amplitude * std::sin(2.0 * math::pi / scene.size[0] * x[0]);
-      }
-    }
-    for (int axis = 0; axis < dim; ++axis) {
-      result.position[axis].push_back(x[axis]);
-      if (moving) result.velocity[axis].push_back(v[axis]);
-    }
-    if (scene.isothermal_atmosphere) {
-      const double z = x[dim - 1];
-      const double rho = scene.atmosphere_density(z);
-      result.mass.push_back(rho * volume * squeeze);
-      result.entropy.push_back(scene.atmosphere_pressure(z) / std::pow(rho, scene.eos.gamma));
-    } else {
-      result.mass.push_back(mass);
-    }
-    result.kind.push_back(is_wall ? Kind::wall : Kind::fluid);
-    if (scene.terrain.enabled) result.conveyed.push_back(under_ground);
-    if (scene.hydrostatic) result.hydrostatic_pressure.push_back(hydrostatic_pressure(scene, x, margin));
+    const Vector3 v = is_fluid ? initial_velocity(scene, x, random, unit) : Vector3{0, 0, 0};
+    append_particle(scene, constants, x, v, is_wall, under_ground, squeeze, result);
   }
   return result;
 }

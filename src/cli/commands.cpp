@@ -306,20 +306,125 @@ int command_run(const CommonOptions& common, const RunOptions& options) {
   });
 }
 
+namespace {
+
+// What a roundtrip measured at its turn and at its start.
+struct RoundtripRecord {
+  std::vector<std::string> momentum_initial;
+  EnergyReport energy_initial;
+  std::string hash_initial;
+  std::string hash_turn, turn_snapshot, picture;
+  EnergyReport energy_turn;
+  DissipationReport dissipation_turn;
+  double max_speed_turn = 0;
+  std::vector<std::string> momentum_final;
+  EnergyReport energy_final;
+};
+
+// The two legs of a roundtrip, with the turn recorded between them. From a
+// snapshot the run is reversed first: back N steps (recovering the state N
+// steps earlier), then forward again to the snapshot. Returns false when a
+// stop signal ended a leg early.
+bool roundtrip_legs(Session& session, long long steps, bool backward_first, long long snapshot_every, long long sample_every,
+                    ReversalCheck& reversal, Timing& timing, RoundtripRecord& record) {
+  Engine& engine = *session.engine;
+  if (backward_first) engine.flip_momenta();
+  bool complete = drive(session, steps, backward_first ? "backward" : "forward", snapshot_every, sample_every, &reversal, timing);
+  if (backward_first) engine.flip_momenta();
+  if (!complete) return false;
+  record.max_speed_turn = engine.max_speed();
+  record.hash_turn = hex64(engine.state_hash());
+  record.energy_turn = engine.energy();
+  record.dissipation_turn = engine.dissipation();
+  if (session.output->enabled()) {
+    record.turn_snapshot = session.output->snapshot(engine, "turn");
+    record.picture = session.output->picture(session.output->last_state());
+  }
+  reversal.recording = false;
+  if (!backward_first) engine.flip_momenta();
+  complete = drive(session, steps, backward_first ? "forward" : "backward", snapshot_every, sample_every, &reversal, timing);
+  if (!backward_first) engine.flip_momenta();
+  return complete;
+}
+
+// The verdict line(s): exact, or what differs.
+void print_comparison(const Engine& engine, const CompareReport& comparison, const DissipationReport& dissipation_turn) {
+  if (comparison.exact) {
+    std::printf("exact: every integer of the state is back (%lld particles)%s\n",
+                static_cast<long long>(engine.info().fluid_particles + engine.info().wall_particles),
+                dissipation_turn.buffered ? ", the sponge's buffers empty again" : "");
+    if (dissipation_turn.buffered) {
+      std::printf("sponge buffers at the turn: %llu bits in all, at most %llu for one particle, %lld damped particle-steps\n",
+                  static_cast<unsigned long long>(dissipation_turn.buffer_bits_total),
+                  static_cast<unsigned long long>(dissipation_turn.buffer_bits_max_particle),
+                  dissipation_turn.damped_particle_steps);
+    }
+  } else if (comparison.particles_differing == 0) {
+    std::printf("NOT exact: every position and momentum is back, but %lld particles' sponge buffers differ\n",
+                static_cast<long long>(comparison.buffers_differing));
+  } else if (!is_floating(engine.info().lattice.width)) {
+    std::printf("NOT exact: %lld particles differ, largest difference %s (lattice units), %.3g m in position\n",
+                static_cast<long long>(comparison.particles_differing), comparison.max_lattice_difference.c_str(),
+                comparison.max_position_difference);
+  } else if (comparison.max_position_difference > 0) {
+    // Floating point: every digit, so a difference in the last bits is not printed as 0.
+    std::printf("NOT exact: %lld particles differ, largest difference %.17g m in position\n",
+                static_cast<long long>(comparison.particles_differing), comparison.max_position_difference);
+  } else {
+    std::printf("NOT exact: %lld particles differ, in momentum only (every position is back to the last bit of a double)\n",
+                static_cast<long long>(comparison.particles_differing));
+  }
+}
+
+void print_roundtrip_json(Session& session, long long steps, bool backward_first, const RoundtripRecord& record,
+                          const Timing& timing, const CompareReport& comparison, const std::string& end_snapshot) {
+  Engine& engine = *session.engine;
+  JsonObject json;
+  add_common_json(json, session);
+  json.add("steps", steps)
+      .add("backward_first", backward_first)
+      .add("state_hash", hex64(engine.state_hash()))
+      .add("state_hash_turn", record.hash_turn)
+      .add("total_momentum_initial", record.momentum_initial)
+      .add("total_momentum_final", record.momentum_final)
+      .add("energy_initial", record.energy_initial.total())
+      .add("energy_turn", record.energy_turn.total())
+      .add("energy_final", record.energy_final.total())
+      .add("max_speed_turn", record.max_speed_turn)
+      .add("energy_change_max", engine.energy_change_max())
+      .add("failed", false)
+      .add("wall_seconds", timing.seconds)
+      .add("particle_steps_per_second", timing.particle_steps_per_second(engine))
+      .add("fluid_particle_steps_per_second", timing.particle_steps_per_second(engine, true))
+      .add("exact", comparison.exact)
+      .add("particles_differing", static_cast<long long>(comparison.particles_differing))
+      .add("max_lattice_diff", comparison.max_lattice_difference)
+      .add("max_position_diff", comparison.max_position_difference)
+      .add("buffers_differing", static_cast<long long>(comparison.buffers_differing))
+      .add("buffer_bits_total_turn", static_cast<long long>(record.dissipation_turn.buffer_bits_total))
+      .add("buffer_bits_max_particle_turn", static_cast<long long>(record.dissipation_turn.buffer_bits_max_particle))
+      .add("damped_particle_steps_turn", record.dissipation_turn.damped_particle_steps)
+      .add("turn_snapshot", record.turn_snapshot)
+      .add("last_snapshot", end_snapshot)
+      .add("picture", record.picture);
+  std::printf("%s\n", json.text().c_str());
+}
+
+} // namespace
+
 int command_roundtrip(const CommonOptions& common, const RunOptions& options) {
   return guarded([&] {
     Session session = open_session(common, true);
     Engine& engine = *session.engine;
     const long long steps = options.steps >= 0 ? options.steps : session.scene.steps;
-    // From a snapshot the run is reversed first: back N steps (recovering
-    // the state N steps earlier), then forward again to the snapshot.
     const bool backward_first = session.restarted;
     describe(session);
     install_stop_signals(engine);
     engine.save_reference();
-    const auto momentum_initial = engine.total_momentum();
-    const EnergyReport energy_initial = engine.energy();
-    const std::string hash_initial = hex64(engine.state_hash());
+    RoundtripRecord record;
+    record.momentum_initial = engine.total_momentum();
+    record.energy_initial = engine.energy();
+    record.hash_initial = hex64(engine.state_hash());
     const long long snapshot_every = snapshot_interval(session.scene, engine.info().dt, steps);
     const long long sample_every = std::max(1LL, std::min(snapshot_every, steps / 200));
     ReversalCheck reversal;
@@ -332,106 +437,30 @@ int command_roundtrip(const CommonOptions& common, const RunOptions& options) {
     }
     session.output->sample(engine);
     Timing timing;
-    std::string hash_turn, turn_snapshot, picture;
-    EnergyReport energy_turn;
-    DissipationReport dissipation_turn;
-    double max_speed_first = 0;
     try {
-      if (backward_first) engine.flip_momenta();
-      bool complete = drive(session, steps, backward_first ? "backward" : "forward", snapshot_every, sample_every, &reversal, timing);
-      if (backward_first) engine.flip_momenta();
-      if (!complete) return interrupted(session, 0, " during a roundtrip (the checkpoint is a plain state)", true);
-      max_speed_first = engine.max_speed();
-      hash_turn = hex64(engine.state_hash());
-      energy_turn = engine.energy();
-      dissipation_turn = engine.dissipation();
-      if (session.output->enabled()) {
-        turn_snapshot = session.output->snapshot(engine, "turn");
-        picture = session.output->picture(session.output->last_state());
+      if (!roundtrip_legs(session, steps, backward_first, snapshot_every, sample_every, reversal, timing, record)) {
+        return interrupted(session, 0, " during a roundtrip (the checkpoint is a plain state)", true);
       }
-      reversal.recording = false;
-      if (!backward_first) engine.flip_momenta();
-      complete = drive(session, steps, backward_first ? "forward" : "backward", snapshot_every, sample_every, &reversal, timing);
-      if (!backward_first) engine.flip_momenta();
-      if (!complete) return interrupted(session, 0, " during a roundtrip (the checkpoint is a plain state)", true);
     } catch (const RunFailure& failure) {
       return failed(session, failure, common.json);
     }
     const std::string end_snapshot = session.output->snapshot(engine, "end");
     session.output->finish(engine, false);
-    const EnergyReport energy_final = engine.energy();
-    const auto momentum_final = engine.total_momentum();
+    record.energy_final = engine.energy();
+    record.momentum_final = engine.total_momentum();
     const CompareReport comparison = engine.compare_to_reference();
-    const double rate = timing.particle_steps_per_second(engine);
     const double dt = engine.info().dt;
     std::printf("%s %lld steps to t = %.6g s, %s to t = %.6g s: %.3f s, %.4g particle-steps/s\n",
                 backward_first ? "backward" : "forward", steps, (backward_first ? -1.0 : 1.0) * steps * dt + (engine.time()),
-                backward_first ? "forward" : "back", engine.time(), timing.seconds, rate);
-    std::printf("energy %.10g J at start, %.10g J at the turn, %.10g J at the end\n", energy_initial.total(),
-                energy_turn.total(), energy_final.total());
-    std::printf("state hash %s at start, %s at the turn, %s at the end\n", hash_initial.c_str(), hash_turn.c_str(),
+                backward_first ? "forward" : "back", engine.time(), timing.seconds, timing.particle_steps_per_second(engine));
+    std::printf("energy %.10g J at start, %.10g J at the turn, %.10g J at the end\n", record.energy_initial.total(),
+                record.energy_turn.total(), record.energy_final.total());
+    std::printf("state hash %s at start, %s at the turn, %s at the end\n", record.hash_initial.c_str(), record.hash_turn.c_str(),
                 hex64(engine.state_hash()).c_str());
-    if (comparison.exact) {
-      std::printf("exact: every integer of the state is back (%lld particles)%s\n",
-                  static_cast<long long>(engine.info().fluid_particles + engine.info().wall_particles),
-                  dissipation_turn.buffered ? ", the sponge's buffers empty again" : "");
-      if (dissipation_turn.buffered) {
-        std::printf("sponge buffers at the turn: %llu bits in all, at most %llu for one particle, %lld damped particle-steps\n",
-                    static_cast<unsigned long long>(dissipation_turn.buffer_bits_total),
-                    static_cast<unsigned long long>(dissipation_turn.buffer_bits_max_particle),
-                    dissipation_turn.damped_particle_steps);
-      }
-    } else if (comparison.particles_differing == 0) {
-      std::printf("NOT exact: every position and momentum is back, but %lld particles' sponge buffers differ\n",
-                  static_cast<long long>(comparison.buffers_differing));
-    } else {
-      const bool lattice = !is_floating(engine.info().lattice.width);
-      if (lattice) {
-        std::printf("NOT exact: %lld particles differ, largest difference %s (lattice units), %.3g m in position\n",
-                    static_cast<long long>(comparison.particles_differing), comparison.max_lattice_difference.c_str(),
-                    comparison.max_position_difference);
-      } else if (comparison.max_position_difference > 0) {
-        // Floating point: every digit, so a difference in the last bits is not printed as 0.
-        std::printf("NOT exact: %lld particles differ, largest difference %.17g m in position\n",
-                    static_cast<long long>(comparison.particles_differing), comparison.max_position_difference);
-      } else {
-        std::printf("NOT exact: %lld particles differ, in momentum only (every position is back to the last bit of a double)\n",
-                    static_cast<long long>(comparison.particles_differing));
-      }
-    }
+    print_comparison(engine, comparison, record.dissipation_turn);
     for (const auto& term : engine.info().irreversible_terms) std::printf("irreversible: %s\n", term.c_str());
-    print_outputs(session, picture);
-    if (common.json) {
-      JsonObject json;
-      add_common_json(json, session);
-      json.add("steps", steps)
-          .add("backward_first", backward_first)
-          .add("state_hash", hex64(engine.state_hash()))
-          .add("state_hash_turn", hash_turn)
-          .add("total_momentum_initial", momentum_initial)
-          .add("total_momentum_final", momentum_final)
-          .add("energy_initial", energy_initial.total())
-          .add("energy_turn", energy_turn.total())
-          .add("energy_final", energy_final.total())
-          .add("max_speed_turn", max_speed_first)
-          .add("energy_change_max", engine.energy_change_max())
-          .add("failed", false)
-          .add("wall_seconds", timing.seconds)
-          .add("particle_steps_per_second", rate)
-          .add("fluid_particle_steps_per_second", timing.particle_steps_per_second(engine, true))
-          .add("exact", comparison.exact)
-          .add("particles_differing", static_cast<long long>(comparison.particles_differing))
-          .add("max_lattice_diff", comparison.max_lattice_difference)
-          .add("max_position_diff", comparison.max_position_difference)
-          .add("buffers_differing", static_cast<long long>(comparison.buffers_differing))
-          .add("buffer_bits_total_turn", static_cast<long long>(dissipation_turn.buffer_bits_total))
-          .add("buffer_bits_max_particle_turn", static_cast<long long>(dissipation_turn.buffer_bits_max_particle))
-          .add("damped_particle_steps_turn", dissipation_turn.damped_particle_steps)
-          .add("turn_snapshot", turn_snapshot)
-          .add("last_snapshot", end_snapshot)
-          .add("picture", picture);
-      std::printf("%s\n", json.text().c_str());
-    }
+    print_outputs(session, record.picture);
+    if (common.json) print_roundtrip_json(session, steps, backward_first, record, timing, comparison, end_snapshot);
     return comparison.exact ? 0 : exit_not_exact;
   });
 }

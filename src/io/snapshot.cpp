@@ -161,9 +161,9 @@ void write_sponge_buffers(hid_t file, const StateRecord& state) {
   attribute_int(group, "damped_particle_steps", state.damped_particle_steps);
 }
 
-void write_contents(hid_t file, const StateRecord& state, const SnapshotMetadata& metadata) {
-  const std::size_t n = state.size();
-  const int dim = state.dimension;
+// The file's attributes: what the snapshot is, the scene and program that
+// wrote it, and the lattice, step and time to continue from.
+void write_attributes(hid_t file, const StateRecord& state, const SnapshotMetadata& metadata) {
   attribute_string(file, "format", "revsph-snapshot");
   attribute_int(file, "format_version", snapshot_format_version);
   attribute_string(file, "case", metadata.case_name);
@@ -177,7 +177,7 @@ void write_contents(hid_t file, const StateRecord& state, const SnapshotMetadata
   // double_double values are stored rounded to double: the engine's hash
   // (over both halves) cannot be recomputed from them, this one can.
   if (state.width == Width::double_double) attribute_string(file, "stored_state_hash", hex64(hash_state(state)));
-  attribute_int(file, "dimension", dim);
+  attribute_int(file, "dimension", state.dimension);
   attribute_string(file, "lattice_width", width_name(state.width));
   attribute_int(file, "lattice_bits", is_floating(state.width) ? 0 : width_bits(state.width));
   attribute_int(file, "position_quantum_exponent", state.quanta.position_exponent);
@@ -187,11 +187,16 @@ void write_contents(hid_t file, const StateRecord& state, const SnapshotMetadata
   attribute_int(file, "direction", state.direction);
   attribute_double(file, "energy_reference", state.energy_reference);
   attribute_double(file, "energy_scale", state.energy_scale);
-  attribute_int(file, "particles", static_cast<long long>(n));
+  attribute_int(file, "particles", static_cast<long long>(state.size()));
   attribute_double(file, "time", metadata.time);
   attribute_double(file, "dt", metadata.dt);
   attribute_number(file, "box_lower", H5T_NATIVE_DOUBLE, metadata.box_lower.data(), 3);
+}
 
+// /state: the exact positions and momenta, (n, dim) each.
+void write_state_group(hid_t file, const StateRecord& state) {
+  const std::size_t n = state.size();
+  const int dim = state.dimension;
   Handle state_group(check_id(H5Gcreate2(file, "state", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "state"), H5Gclose);
   if (is_floating(state.width)) {
     auto q = rows_of<double>(n, dim, dim, [&](int a, std::size_t i) { return state.position_real[a][i]; });
@@ -216,15 +221,22 @@ void write_contents(hid_t file, const StateRecord& state, const SnapshotMetadata
     dataset(state_group, "momentum_low", H5T_NATIVE_UINT64, H5T_STD_U64LE,
             rows_of<std::uint64_t>(n, dim, dim, [&](int a, std::size_t i) { return low(state.momentum[a][i]); }), n, dim, nullptr);
   }
+}
 
+// /particles: ids, kinds and the per-particle constants.
+void write_particles_group(hid_t file, const StateRecord& state) {
+  const std::size_t n = state.size();
   Handle particles(check_id(H5Gcreate2(file, "particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "particles"), H5Gclose);
   dataset(particles, "id", H5T_NATIVE_INT64, H5T_STD_I64LE, state.id, n, 1, nullptr);
   dataset(particles, "kind", H5T_NATIVE_UINT8, H5T_STD_U8LE, state.kind, n, 1, "0 fluid, 1 wall");
-  dataset(particles, "mass", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, state.mass, n, 1, dim == 2 ? "kg per m of depth" : "kg");
+  dataset(particles, "mass", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, state.mass, n, 1, state.dimension == 2 ? "kg per m of depth" : "kg");
   dataset(particles, "constant", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, state.constant, n, 1, "rho0 kg/m^3 (liquid) or K (ideal gas)");
+}
 
-  // Viewing fields: x and v always with 3 columns (z = 0 in 2D) for XDMF.
-  if (!state.sponge_buffer_x.empty()) write_sponge_buffers(file, state);
+// /fields, for viewing: x and v always with 3 columns (z = 0 in 2D) for XDMF.
+void write_fields_group(hid_t file, const StateRecord& state) {
+  const std::size_t n = state.size();
+  const int dim = state.dimension;
   Handle fields(check_id(H5Gcreate2(file, "fields", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "fields"), H5Gclose);
   dataset(fields, "x", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE,
           rows_of<double>(n, 3, dim, [&](int a, std::size_t i) { return state.x[a][i]; }), n, 3, "m");
@@ -245,6 +257,14 @@ void write_contents(hid_t file, const StateRecord& state, const SnapshotMetadata
   }
   std::vector<double> kind_field(state.kind.begin(), state.kind.end());
   dataset(fields, "kind", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, kind_field, n, 1, "0 fluid, 1 wall");
+}
+
+void write_contents(hid_t file, const StateRecord& state, const SnapshotMetadata& metadata) {
+  write_attributes(file, state, metadata);
+  write_state_group(file, state);
+  write_particles_group(file, state);
+  if (!state.sponge_buffer_x.empty()) write_sponge_buffers(file, state);
+  write_fields_group(file, state);
 }
 
 // ---- reading ----
@@ -387,22 +407,10 @@ void write_snapshot(const std::string& path, const StateRecord& state, const Sna
   }
 }
 
-Snapshot read_snapshot(const std::string& path) {
-  silence_hdf5();
-  struct stat info {};
-  if (stat(path.c_str(), &info) != 0) throw InputError(path + ": cannot open the snapshot file");
-  if (H5Fis_hdf5(path.c_str()) <= 0) throw InputError(path + ": not an HDF5 file (truncated or corrupted?)");
-  Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
-  if (file < 0) throw InputError(path + ": cannot open as HDF5 (truncated or corrupted?)");
-  Reader reader{path, file};
-  if (reader.text("format") != "revsph-snapshot") reader.fail("not a revsph snapshot (format attribute)");
-  const long long version = reader.integer("format_version");
-  if (version != 1 && version != snapshot_format_version) {
-    reader.fail("snapshot format version " + std::to_string(version) + ", this program reads 1 to " + std::to_string(snapshot_format_version));
-  }
-  Snapshot snapshot;
-  SnapshotMetadata& meta = snapshot.metadata;
-  StateRecord& state = snapshot.state;
+namespace {
+
+// The file attributes that describe the run: scene, program, time.
+void read_metadata(const Reader& reader, long long version, SnapshotMetadata& meta) {
   meta.case_name = reader.text("case");
   meta.scene_source = reader.text("scene_source");
   // Version 1 kept the scene text in an attribute (at most 64 KiB).
@@ -415,7 +423,10 @@ Snapshot read_snapshot(const std::string& path) {
   meta.time = reader.real("time");
   meta.dt = reader.real("dt");
   reader.numbers("box_lower", H5T_NATIVE_DOUBLE, meta.box_lower.data(), 3);
+}
 
+// The lattice, counters and particle count of the state; returns the count.
+hsize_t read_counters(const Reader& reader, StateRecord& state) {
   state.dimension = static_cast<int>(reader.integer("dimension"));
   if (state.dimension != 2 && state.dimension != 3) reader.fail("dimension must be 2 or 3");
   if (!parse_width(reader.text("lattice_width"), state.width)) reader.fail("unknown lattice_width");
@@ -430,9 +441,11 @@ Snapshot read_snapshot(const std::string& path) {
   if (reader.has_attribute("energy_scale")) state.energy_scale = reader.real("energy_scale");
   const long long particles = reader.integer("particles");
   if (particles < 0 || particles > (1LL << 32)) reader.fail("particle count out of range");
-  const hsize_t n = static_cast<hsize_t>(particles);
-  const int dim = state.dimension;
+  return static_cast<hsize_t>(particles);
+}
 
+// /particles and the viewing fields the record keeps.
+void read_particles_and_fields(const Reader& reader, hsize_t n, StateRecord& state) {
   state.id = reader.data<std::int64_t>("particles/id", H5T_NATIVE_INT64, n, 1);
   state.kind = reader.data<std::uint8_t>("particles/kind", H5T_NATIVE_UINT8, n, 1);
   state.mass = reader.data<double>("particles/mass", H5T_NATIVE_DOUBLE, n, 1);
@@ -441,7 +454,7 @@ Snapshot read_snapshot(const std::string& path) {
   state.pressure = reader.data<double>("fields/P", H5T_NATIVE_DOUBLE, n, 1);
   auto x = reader.data<double>("fields/x", H5T_NATIVE_DOUBLE, n, 3);
   auto v = reader.data<double>("fields/v", H5T_NATIVE_DOUBLE, n, 3);
-  for (int axis = 0; axis < dim; ++axis) {
+  for (int axis = 0; axis < state.dimension; ++axis) {
     state.x[axis].resize(n);
     state.v[axis].resize(n);
     for (hsize_t i = 0; i < n; ++i) {
@@ -449,17 +462,25 @@ Snapshot read_snapshot(const std::string& path) {
       state.v[axis][i] = v[i * 3 + axis];
     }
   }
-  auto columns = [&](const std::vector<std::int64_t>& high, const std::vector<std::uint64_t>* low,
-                     std::array<std::vector<int128>, 3>& out) {
-    for (int axis = 0; axis < dim; ++axis) {
-      out[axis].resize(n);
-      for (hsize_t i = 0; i < n; ++i) {
-        const std::int64_t h = high[i * dim + axis];
-        out[axis][i] = low ? static_cast<int128>(static_cast<unsigned __int128>(static_cast<int128>(h)) << 64 | (*low)[i * dim + axis])
-                           : static_cast<int128>(h);
-      }
+}
+
+// Row-major (n, dim) columns into per-axis vectors: 64-bit values, or a
+// signed high and an unsigned low half of 128-bit ones.
+void split_columns(const std::vector<std::int64_t>& high, const std::vector<std::uint64_t>* low, hsize_t n, int dim,
+                   std::array<std::vector<int128>, 3>& out) {
+  for (int axis = 0; axis < dim; ++axis) {
+    out[axis].resize(n);
+    for (hsize_t i = 0; i < n; ++i) {
+      const std::int64_t h = high[i * dim + axis];
+      out[axis][i] = low ? static_cast<int128>(static_cast<unsigned __int128>(static_cast<int128>(h)) << 64 | (*low)[i * dim + axis])
+                         : static_cast<int128>(h);
     }
-  };
+  }
+}
+
+// /state: the exact positions and momenta, in the layout of the width.
+void read_state_group(const Reader& reader, hsize_t n, StateRecord& state) {
+  const int dim = state.dimension;
   if (is_floating(state.width)) {
     auto q = reader.data<double>("state/position", H5T_NATIVE_DOUBLE, n, dim);
     auto p = reader.data<double>("state/momentum", H5T_NATIVE_DOUBLE, n, dim);
@@ -472,22 +493,19 @@ Snapshot read_snapshot(const std::string& path) {
       }
     }
   } else if (width_bits(state.width) <= 64) {
-    columns(reader.data<std::int64_t>("state/position", H5T_NATIVE_INT64, n, dim), nullptr, state.position);
-    columns(reader.data<std::int64_t>("state/momentum", H5T_NATIVE_INT64, n, dim), nullptr, state.momentum);
+    split_columns(reader.data<std::int64_t>("state/position", H5T_NATIVE_INT64, n, dim), nullptr, n, dim, state.position);
+    split_columns(reader.data<std::int64_t>("state/momentum", H5T_NATIVE_INT64, n, dim), nullptr, n, dim, state.momentum);
   } else {
     auto position_low = reader.data<std::uint64_t>("state/position_low", H5T_NATIVE_UINT64, n, dim);
     auto momentum_low = reader.data<std::uint64_t>("state/momentum_low", H5T_NATIVE_UINT64, n, dim);
-    columns(reader.data<std::int64_t>("state/position_high", H5T_NATIVE_INT64, n, dim), &position_low, state.position);
-    columns(reader.data<std::int64_t>("state/momentum_high", H5T_NATIVE_INT64, n, dim), &momentum_low, state.momentum);
+    split_columns(reader.data<std::int64_t>("state/position_high", H5T_NATIVE_INT64, n, dim), &position_low, n, dim, state.position);
+    split_columns(reader.data<std::int64_t>("state/momentum_high", H5T_NATIVE_INT64, n, dim), &momentum_low, n, dim, state.momentum);
   }
-  for (hsize_t i = 0; i < n; ++i) {
-    if (state.id[i] != static_cast<std::int64_t>(i)) reader.fail("particle ids are not 0..N-1 in order");
-  }
-  if (reader.has_link("sponge")) {
-    state.sponge_buffer_x = reader.buffers("sponge/buffer_x", "sponge/buffer_x_offsets", n);
-    state.sponge_buffer_z = reader.buffers("sponge/buffer_z", "sponge/buffer_z_offsets", n);
-    state.damped_particle_steps = reader.group_integer("sponge", "damped_particle_steps");
-  }
+}
+
+// The hash of the data read against the one recorded (for double_double,
+// the stored_state_hash over the values as stored).
+void verify_state_hash(const Reader& reader, const StateRecord& state, const SnapshotMetadata& meta) {
   const std::string recomputed = hex64(hash_state(state));
   if (state.width == Width::double_double) {
     if (!reader.has_attribute("stored_state_hash")) {
@@ -500,6 +518,38 @@ Snapshot read_snapshot(const std::string& path) {
   } else if (recomputed != meta.state_hash) {
     reader.fail("state hash " + recomputed + " of the data read differs from the recorded " + meta.state_hash + " (corrupted file)");
   }
+}
+
+} // namespace
+
+Snapshot read_snapshot(const std::string& path) {
+  silence_hdf5();
+  struct stat info {};
+  if (stat(path.c_str(), &info) != 0) throw InputError(path + ": cannot open the snapshot file");
+  if (H5Fis_hdf5(path.c_str()) <= 0) throw InputError(path + ": not an HDF5 file (truncated or corrupted?)");
+  Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  if (file < 0) throw InputError(path + ": cannot open as HDF5 (truncated or corrupted?)");
+  Reader reader{path, file};
+  if (reader.text("format") != "revsph-snapshot") reader.fail("not a revsph snapshot (format attribute)");
+  const long long version = reader.integer("format_version");
+  if (version != 1 && version != snapshot_format_version) {
+    reader.fail("snapshot format version " + std::to_string(version) + ", this program reads 1 to " + std::to_string(snapshot_format_version));
+  }
+  Snapshot snapshot;
+  StateRecord& state = snapshot.state;
+  read_metadata(reader, version, snapshot.metadata);
+  const hsize_t n = read_counters(reader, state);
+  read_particles_and_fields(reader, n, state);
+  read_state_group(reader, n, state);
+  for (hsize_t i = 0; i < n; ++i) {
+    if (state.id[i] != static_cast<std::int64_t>(i)) reader.fail("particle ids are not 0..N-1 in order");
+  }
+  if (reader.has_link("sponge")) {
+    state.sponge_buffer_x = reader.buffers("sponge/buffer_x", "sponge/buffer_x_offsets", n);
+    state.sponge_buffer_z = reader.buffers("sponge/buffer_z", "sponge/buffer_z_offsets", n);
+    state.damped_particle_steps = reader.group_integer("sponge", "damped_particle_steps");
+  }
+  verify_state_hash(reader, state, snapshot.metadata);
   return snapshot;
 }
 
