@@ -1,17 +1,18 @@
 // Read-only views of a lattice state: energy, speeds, total momentum, the
-// bounding box of the fluid, the state hash and the comparison of two
-// states. None of them changes a bit of the state; the hash and the
-// comparison use the id -> slot table, which lives in the pressure factors'
-// storage (lattice_state.hpp), hence their non-const state.
+// bounding box of the fluid, and the live state as a view for the state
+// hash and the comparison (state_views.hpp). None of them changes a bit of
+// the state; the view uses the id -> slot table, which lives in the
+// pressure factors' storage (lattice_state.hpp), hence its non-const state.
 #pragma once
 
 #include "revsph/engine.hpp"
 #include "revsph/forces.hpp"
 #include "revsph/lattice_state.hpp"
-#include "revsph/state_hash.hpp"
+#include "revsph/state_views.hpp"
 
 #include <boost/multiprecision/cpp_int.hpp>
 #include <cmath>
+#include <span>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -143,84 +144,67 @@ std::pair<Vector3, Vector3> fluid_bounds_of(const LatticeState<Dim, Number>& sta
   return {lower, upper};
 }
 
-// FNV-1a over (q, p) per axis of every particle in id order (state_hash.hpp),
-// open for more state to be mixed in after them.
+// The live state as an id-ordered view (state_views.hpp), with the
+// dissipation buffers it carries (empty vectors when it has none). The
+// id -> slot table it reads is valid until the next force evaluation.
 template <int Dim, class Number>
-StateHash hash_positions_and_momenta(LatticeState<Dim, Number>& state) {
-  using Traits = NumberTraits<Number>;
-  StateHash hash;
-  for (std::uint32_t a : state.slots_by_id()) {
-    for (int axis = 0; axis < Dim; ++axis) {
-      for (const Number* value : {&state.particles.position[axis][a], &state.particles.momentum[axis][a]}) {
-        if constexpr (Traits::is_lattice) hash.mix(Traits::widen(*value));
-        else hash.mix(*value);
-      }
-    }
-  }
-  return hash;
+struct LatticeView {
+  const LatticeState<Dim, Number>& state;
+  std::span<const std::uint32_t> slot;
+  const std::vector<InformationBuffer>& x_buffers;
+  const std::vector<InformationBuffer>& z_buffers;
+
+  std::size_t size() const { return slot.size(); }
+  static constexpr int dimension() { return Dim; }
+  const Number& position(int axis, std::size_t id) const { return state.particles.position[axis][slot[id]]; }
+  const Number& momentum(int axis, std::size_t id) const { return state.particles.momentum[axis][slot[id]]; }
+  const std::vector<InformationBuffer>& buffers_x() const { return x_buffers; }
+  const std::vector<InformationBuffer>& buffers_z() const { return z_buffers; }
+};
+
+template <int Dim, class Number>
+LatticeView<Dim, Number> view_of(LatticeState<Dim, Number>& state, const std::vector<InformationBuffer>& x_buffers,
+                                 const std::vector<InformationBuffer>& z_buffers) {
+  return {state, state.slots_by_id(), x_buffers, z_buffers};
 }
 
-// Positions and momenta in id order: the reference a roundtrip compares with.
+// Positions, momenta and buffers in id order: the start a roundtrip
+// compares with, itself a view.
 template <int Dim, class Number>
 struct ReferenceState {
-  std::array<std::vector<Number>, Dim> position;
-  std::array<std::vector<Number>, Dim> momentum;
+  std::array<std::vector<Number>, Dim> positions;
+  std::array<std::vector<Number>, Dim> momenta;
+  std::vector<InformationBuffer> x_buffers, z_buffers;
 
-  void save(LatticeState<Dim, Number>& state) {
-    const auto slot = state.slots_by_id();
+  void save(const LatticeView<Dim, Number>& view) {
     for (int axis = 0; axis < Dim; ++axis) {
-      position[axis].resize(slot.size());
-      momentum[axis].resize(slot.size());
-      for (std::size_t id = 0; id < slot.size(); ++id) {
-        position[axis][id] = state.particles.position[axis][slot[id]];
-        momentum[axis][id] = state.particles.momentum[axis][slot[id]];
+      positions[axis].resize(view.size());
+      momenta[axis].resize(view.size());
+      for (std::size_t id = 0; id < view.size(); ++id) {
+        positions[axis][id] = view.position(axis, id);
+        momenta[axis][id] = view.momentum(axis, id);
       }
     }
+    x_buffers = view.buffers_x();
+    z_buffers = view.buffers_z();
   }
 
-  // Particles that differ and the largest difference: lattice units for the
-  // lattice (periodic positions by the nearest image), metres for the float
-  // reference.
-  CompareReport compare(LatticeState<Dim, Number>& state) const {
-    using Traits = NumberTraits<Number>;
-    CompareReport report;
-    const auto slot = state.slots_by_id();
-    int128 largest = 0;
-    double largest_real = 0;
-    for (std::size_t id = 0; id < slot.size(); ++id) {
-      bool differs = false;
-      for (int axis = 0; axis < Dim; ++axis) {
-        const Number& q = state.particles.position[axis][slot[id]];
-        const Number& p = state.particles.momentum[axis][slot[id]];
-        if constexpr (Traits::is_lattice) {
-          int128 dq = Traits::widen(state.geometry.separation(q, position[axis][id], axis));
-          if (dq < 0) dq = -dq;
-          int128 dp = Traits::widen(p) - Traits::widen(momentum[axis][id]);
-          if (dp < 0) dp = -dp;
-          largest = std::max(largest, std::max(dq, dp));
-          largest_real = std::max(largest_real, static_cast<double>(dq) * state.position_quantum);
-          differs |= dq != 0 || dp != 0;
-        } else {
-          const double dq = std::fabs(Traits::to_double(state.geometry.separation(q, position[axis][id], axis)));
-          const double dp = std::fabs(Traits::to_double(p - momentum[axis][id]));
-          largest_real = std::max(largest_real, dq);
-          differs |= dq != 0 || dp != 0;
-        }
-      }
-      report.particles_differing += differs;
-    }
-    report.exact = report.particles_differing == 0;
-    report.max_position_difference = largest_real;
-    if constexpr (Traits::is_lattice) {
-      report.max_lattice_difference = decimal(largest);
-    } else {
-      std::ostringstream text;
-      text.precision(6);
-      text << largest_real << " m";
-      report.max_lattice_difference = text.str();
-    }
-    return report;
-  }
+  std::size_t size() const { return positions[0].size(); }
+  static constexpr int dimension() { return Dim; }
+  const Number& position(int axis, std::size_t id) const { return positions[axis][id]; }
+  const Number& momentum(int axis, std::size_t id) const { return momenta[axis][id]; }
+  const std::vector<InformationBuffer>& buffers_x() const { return x_buffers; }
+  const std::vector<InformationBuffer>& buffers_z() const { return z_buffers; }
 };
+
+// The live state against a saved one (compare_states), periodic positions
+// by the nearest image.
+template <int Dim, class Number>
+CompareReport compare_to(const LatticeView<Dim, Number>& view, const ReferenceState<Dim, Number>& reference) {
+  const auto& geometry = view.state.geometry;
+  return compare_states(
+      view, reference, [&](int axis, const Number& q, const Number& r) { return geometry.separation(q, r, axis); },
+      view.state.position_quantum);
+}
 
 } // namespace revsph

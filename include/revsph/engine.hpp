@@ -29,6 +29,7 @@ struct CompareReport {
   std::string max_lattice_difference = "0"; // lattice units (integer); metres for the float reference
   double max_position_difference = 0;       // m
   std::int64_t buffers_differing = 0;       // particles whose dissipation buffers differ
+  std::int64_t state_differing = 0;         // particles whose q, p or buffers differ
   bool exact = true;
 };
 

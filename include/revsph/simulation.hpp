@@ -38,11 +38,7 @@ public:
   void advance(long long steps, const ProgressCallback& progress) override;
   void flip_momenta() override;
   // Positions and momenta, then the dissipation buffers (when the scene has them).
-  std::uint64_t state_hash() override {
-    StateHash hash = hash_positions_and_momenta(state_);
-    if (atmosphere_.reversible_sponge.enabled()) atmosphere_.reversible_sponge.mix_into(hash);
-    return hash.value();
-  }
+  std::uint64_t state_hash() override { return hash_of(live_view()); }
   std::vector<std::string> total_momentum() const override { return total_momentum_of(state_); }
   EnergyReport energy() override {
     ensure_forces();
@@ -57,16 +53,8 @@ public:
   double energy_change_max() const override { return energy_watch_.largest; }
   void check_energy() override;
   std::pair<Vector3, Vector3> fluid_bounds() const override { return fluid_bounds_of(state_); }
-  void save_reference() override {
-    reference_.save(state_);
-    reference_buffers_ = atmosphere_.reversible_sponge;
-  }
-  CompareReport compare_to_reference() override {
-    CompareReport report = reference_.compare(state_);
-    report.buffers_differing = atmosphere_.reversible_sponge.particles_differing(reference_buffers_);
-    report.exact = report.exact && report.buffers_differing == 0;
-    return report;
-  }
+  void save_reference() override { reference_.save(live_view()); }
+  CompareReport compare_to_reference() override { return compare_to(live_view(), reference_); }
   const EngineInfo& info() const override { return info_; }
   long long steps_done() const override { return steps_; }
   double time() const override { return static_cast<double>(signed_steps_) * dt_; }
@@ -77,6 +65,10 @@ public:
   bool stop_requested() const override { return stop_ != 0; }
 
 private:
+  // The state and its dissipation buffers in id order, for the hash and the comparison.
+  LatticeView<Dim, Number> live_view() {
+    return view_of(state_, atmosphere_.reversible_sponge.buffers_x(), atmosphere_.reversible_sponge.buffers_z());
+  }
   void step();
   // Forces for a kick of `kick` dt (the first kick of a step unless told
   // otherwise); `sorted` skips the sort when the particles were sorted at
@@ -118,8 +110,7 @@ private:
   Forces<Dim, Number> forces_;
   Atmosphere<Dim, Number> atmosphere_;
   FailureSlot failure_;
-  ReferenceState<Dim, Number> reference_;
-  ReversibleSponge<Dim, Number> reference_buffers_; // the buffers at save_reference
+  ReferenceState<Dim, Number> reference_; // the state at save_reference
 
   long long steps_ = 0;
   long long signed_steps_ = 0;

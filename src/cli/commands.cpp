@@ -547,41 +547,16 @@ int command_diff(const std::string& first, const std::string& second, bool json_
     if (is_floating(a.state.width) || is_floating(b.state.width)) {
       if (a.state.width != b.state.width) throw InputError(second + ": one snapshot is on the lattice, the other in plain double");
     }
-    long long differing = 0;
-    int128 largest = 0;
-    double largest_real = 0;
-    for (std::size_t i = 0; i < a.state.size(); ++i) {
-      bool differs = false;
-      for (int axis = 0; axis < a.state.dimension; ++axis) {
-        if (lattice) {
-          int128 dq = a.state.position[axis][i] - b.state.position[axis][i];
-          int128 dp = a.state.momentum[axis][i] - b.state.momentum[axis][i];
-          if (dq < 0) dq = -dq;
-          if (dp < 0) dp = -dp;
-          largest = std::max({largest, dq, dp});
-          differs |= dq != 0 || dp != 0;
-        } else {
-          const double dq = std::fabs(a.state.position_real[axis][i] - b.state.position_real[axis][i]);
-          const double dp = std::fabs(a.state.momentum_real[axis][i] - b.state.momentum_real[axis][i]);
-          largest_real = std::max(largest_real, dq);
-          differs |= dq != 0 || dp != 0;
-        }
-      }
-      // The dissipation buffers are state too (one snapshot may have none).
-      const auto buffer_differs = [&](const std::vector<InformationBuffer>& x, const std::vector<InformationBuffer>& y) {
-        const InformationBuffer empty;
-        return !((i < x.size() ? x[i] : empty) == (i < y.size() ? y[i] : empty));
-      };
-      differs |= buffer_differs(a.state.sponge_buffer_x, b.state.sponge_buffer_x) ||
-                 buffer_differs(a.state.sponge_buffer_z, b.state.sponge_buffer_z);
-      differing += differs;
-    }
-    std::string largest_text;
-    if (lattice) {
-      largest_text = decimal(largest);
-    } else {
+    const CompareReport comparison = with_record_view(a.state, [&](const auto& first_view) {
+      using View = std::decay_t<decltype(first_view)>;
+      return compare_states(first_view, View{b.state}, [](int, const auto& x, const auto& y) { return x - y; },
+                            std::ldexp(1.0, a.state.quanta.position_exponent));
+    });
+    const long long differing = comparison.state_differing;
+    std::string largest_text = comparison.max_lattice_difference;
+    if (!lattice) {
       char text[64];
-      std::snprintf(text, sizeof text, "%.17g m", largest_real);
+      std::snprintf(text, sizeof text, "%.17g m", comparison.max_position_difference);
       largest_text = text;
     }
     if (differing == 0 && a.state.width == Width::double_double) {

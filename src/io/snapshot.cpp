@@ -1,5 +1,4 @@
 #include "revsph/io/snapshot.hpp"
-#include "revsph/state_hash.hpp"
 
 #include <cstdio>
 #include <fstream>
@@ -14,28 +13,6 @@ std::string hex64(std::uint64_t value) {
   char buffer[20];
   std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(value));
   return buffer;
-}
-
-std::uint64_t hash_state(const StateRecord& state) {
-  StateHash hash;
-  const bool lattice = !is_floating(state.width);
-  for (std::size_t i = 0; i < state.size(); ++i) {
-    for (int axis = 0; axis < state.dimension; ++axis) {
-      if (lattice) {
-        hash.mix(state.position[axis][i]);
-        hash.mix(state.momentum[axis][i]);
-      } else {
-        hash.mix(state.position_real[axis][i]);
-        hash.mix(state.momentum_real[axis][i]);
-      }
-    }
-  }
-  // The dissipation buffers after the particles, as the engine's hash takes them.
-  for (std::size_t i = 0; i < state.sponge_buffer_x.size(); ++i) {
-    state.sponge_buffer_x[i].mix_into(hash);
-    state.sponge_buffer_z[i].mix_into(hash);
-  }
-  return hash.value();
 }
 
 namespace {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "revsph/engine.hpp"
+#include "revsph/state_views.hpp" // hash_state, the hash a snapshot is checked by
 
 #include <string>
 
@@ -40,10 +41,6 @@ void write_snapshot(const std::string& path, const StateRecord& state, const Sna
 // Reads and checks a snapshot: format, version, shapes, and the state hash
 // recomputed from the integers read. Throws InputError "path: what".
 Snapshot read_snapshot(const std::string& path);
-
-// FNV-1a over (q, p) of every particle in id order, exactly as
-// Engine::state_hash computes it.
-std::uint64_t hash_state(const StateRecord& state);
 
 std::string hex64(std::uint64_t value);
 
