@@ -267,4 +267,52 @@ TEST_CASE("a double_double snapshot is read back, checked against the hash of th
   CHECK(hash_state(snapshot.state) != engine->state_hash());
 }
 
+// A small T-REX channel: conveyed walls over the ridge, their calibration
+// made after density matching.
+static Scene conveyor_channel(int matching_sweeps) {
+  return case_scene("trex_baseline", {"domain.size=[60000.0,26000.0]", "terrain.crest=30000.0", "particles.spacing=1000.0",
+                                      "initial.relaxation_steps=10",
+                                      "initial.density_matching_sweeps=" + std::to_string(matching_sweeps)});
+}
+
+static std::uint64_t restarted_hash(const Scene& scene, const StateRecord& record, long long steps) {
+  auto engine = make_engine(scene, EngineStart::restart);
+  engine->import_state(record);
+  engine->advance(steps);
+  return engine->state_hash();
+}
+
+TEST_CASE("the conveyor's calibration travels in the snapshot: a restart uses it, not its own setup's") {
+  const std::string folder = temporary_folder("conveyor");
+  const Scene scene = conveyor_channel(5);
+  auto straight = make_engine(scene);
+  straight->advance(20);
+  auto first = make_engine(scene);
+  first->advance(10);
+  const StateRecord record = first->export_state();
+  REQUIRE_FALSE(record.conveyor.empty());
+  const std::string path = folder + "/at10.h5";
+  write_snapshot(path, record, metadata_of(scene, *first));
+  const Snapshot snapshot = read_snapshot(path);
+  CHECK(snapshot.state.conveyor == record.conveyor);
+  CHECK(restarted_hash(scene, snapshot.state, 10) == straight->state_hash());
+
+  // A setup that calibrates differently (other density matching): with the
+  // stored table the restart continues the run exactly; a state without one
+  // (as older snapshots are) falls back on the setup's own, which differs.
+  const Scene other_setup = conveyor_channel(2);
+  CHECK(restarted_hash(other_setup, snapshot.state, 10) == straight->state_hash());
+  StateRecord without_table = snapshot.state;
+  without_table.conveyor = ConveyorTable{};
+  CHECK(restarted_hash(scene, without_table, 10) == straight->state_hash());
+  CHECK(restarted_hash(other_setup, without_table, 10) != straight->state_hash());
+
+  // A table that cannot serve the scene is refused.
+  StateRecord broken = snapshot.state;
+  broken.conveyor.row_of.pop_back();
+  auto engine = make_engine(scene, EngineStart::restart);
+  CHECK_THROWS_AS(engine->import_state(broken), InputError);
+  std::filesystem::remove_all(folder);
+}
+
 } // TEST_SUITE

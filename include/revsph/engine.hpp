@@ -2,6 +2,7 @@
 // dimension and number type chosen once, here, at the top.
 #pragma once
 
+#include "revsph/atmosphere/conveyor.hpp"
 #include "revsph/information_buffer.hpp"
 #include "revsph/lattice.hpp"
 #include "revsph/scene.hpp"
@@ -89,6 +90,9 @@ struct StateRecord {
   long long damped_particle_steps = 0;
   std::vector<double> temperature;           // K, gas scenes only (else empty)
   std::vector<double> potential_temperature; // K, gas scenes only
+  // The conveyed walls' calibration (empty without terrain): a restart
+  // uses it rather than the one its own setup computes.
+  ConveyorTable conveyor;
   std::size_t size() const { return id.size(); }
 };
 

@@ -96,6 +96,13 @@ private:
   void negate_momenta();
   // Undoes the last `steps` whole steps: flip, step, flip.
   void rewind(long long steps);
+  // The conveyor calibration a state holds replaces the one this setup
+  // computed; a state without one (an older snapshot) keeps it.
+  void import_calibration(const StateRecord& record) {
+    if (record.conveyor.empty()) return;
+    if (!scene_.terrain.enabled) throw InputError("restart: the state holds a conveyor calibration, the scene has no terrain");
+    atmosphere_.walls.use_calibration(record.conveyor);
+  }
   // Damped steps before t = 0 (irreversible, a setup step).
   void relax(long long steps, double damping);
 
@@ -472,6 +479,7 @@ StateRecord Simulation<Dim, Number>::export_state() {
   record.energy_reference = energy_watch_.reference;
   record.energy_scale = energy_watch_.scale;
   export_particles(state_, forces_, scene_, record);
+  record.conveyor = atmosphere_.walls.calibration();
   atmosphere_.reversible_sponge.export_buffers(record);
   return record;
 }
@@ -479,6 +487,7 @@ StateRecord Simulation<Dim, Number>::export_state() {
 template <int Dim, class Number>
 void Simulation<Dim, Number>::import_state(const StateRecord& record) {
   import_particles(state_, info_.lattice, record);
+  import_calibration(record);
   atmosphere_.reversible_sponge.import_buffers(record);
   steps_ = record.steps;
   signed_steps_ = record.signed_steps;

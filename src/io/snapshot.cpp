@@ -236,11 +236,27 @@ void write_fields_group(hid_t file, const StateRecord& state) {
   dataset(fields, "kind", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, kind_field, n, 1, "0 fluid, 1 wall");
 }
 
+// /conveyor: the conveyed walls' calibration (ConveyorTable), by id and by
+// layer x column.
+void write_conveyor(hid_t file, const ConveyorTable& table) {
+  Handle group(check_id(H5Gcreate2(file, "conveyor", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "conveyor"), H5Gclose);
+  attribute_double(group, "column_spacing", table.spacing);
+  attribute_int(group, "columns", static_cast<long long>(table.columns));
+  const hsize_t n = table.row_of.size();
+  dataset(group, "row", H5T_NATIVE_UINT32, H5T_STD_U32LE, table.row_of, n, 1, "layer of each particle, by id");
+  dataset(group, "column", H5T_NATIVE_UINT32, H5T_STD_U32LE, table.column_of, n, 1, "column of each particle, by id");
+  const hsize_t rows = table.rows();
+  dataset(group, "mass", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, table.mass, rows, table.columns, "kg per m of depth (2D) or kg");
+  dataset(group, "constant", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, table.constant, rows, table.columns,
+          "rho0 kg/m^3 (liquid) or K (ideal gas)");
+}
+
 void write_contents(hid_t file, const StateRecord& state, const SnapshotMetadata& metadata) {
   write_attributes(file, state, metadata);
   write_state_group(file, state);
   write_particles_group(file, state);
   if (!state.sponge_buffer_x.empty()) write_sponge_buffers(file, state);
+  if (!state.conveyor.empty()) write_conveyor(file, state.conveyor);
   write_fields_group(file, state);
 }
 
@@ -310,6 +326,14 @@ struct Reader {
     return value;
   }
   bool has_link(const char* name) const { return H5Lexists(file, name, H5P_DEFAULT) > 0; }
+  double group_real(const char* group_name, const char* name) const {
+    Handle group(H5Gopen2(file, group_name, H5P_DEFAULT), H5Gclose);
+    if (group < 0 || H5Aexists(group, name) <= 0) fail(std::string("missing attribute ") + group_name + "/" + name);
+    Handle attribute(H5Aopen(group, name, H5P_DEFAULT), H5Aclose);
+    double value = 0;
+    if (attribute < 0 || H5Aread(attribute, H5T_NATIVE_DOUBLE, &value) < 0) fail(std::string("cannot read attribute ") + group_name + "/" + name);
+    return value;
+  }
   long long group_integer(const char* group_name, const char* name) const {
     Handle group(H5Gopen2(file, group_name, H5P_DEFAULT), H5Gclose);
     if (group < 0 || H5Aexists(group, name) <= 0) fail(std::string("missing attribute ") + group_name + "/" + name);
@@ -329,6 +353,17 @@ struct Reader {
       out[i] = InformationBuffer::from_bytes(std::span<const std::uint8_t>(bytes.data() + offsets[i], offsets[i + 1] - offsets[i]));
     }
     return out;
+  }
+
+  // The number of values a dataset holds.
+  hsize_t extent(const char* name) const {
+    if (H5Lexists(file, name, H5P_DEFAULT) <= 0) fail(std::string("missing dataset ") + name);
+    Handle set(H5Dopen2(file, name, H5P_DEFAULT), H5Dclose);
+    if (set < 0) fail(std::string("cannot open dataset ") + name);
+    Handle space(H5Dget_space(set), H5Sclose);
+    const hssize_t points = H5Sget_simple_extent_npoints(space);
+    if (points < 0) fail(std::string("cannot read the shape of dataset ") + name);
+    return static_cast<hsize_t>(points);
   }
 
   template <class T>
@@ -480,6 +515,23 @@ void read_state_group(const Reader& reader, hsize_t n, StateRecord& state) {
   }
 }
 
+// /conveyor, when the file has one (snapshots of scenes without terrain,
+// and older ones, do not).
+void read_conveyor(const Reader& reader, hsize_t n, ConveyorTable& table) {
+  if (!reader.has_link("conveyor")) return;
+  table.spacing = reader.group_real("conveyor", "column_spacing");
+  const long long columns = reader.group_integer("conveyor", "columns");
+  if (columns <= 0 || columns > (1LL << 32)) reader.fail("conveyor/columns out of range");
+  table.columns = static_cast<std::size_t>(columns);
+  table.row_of = reader.data<std::uint32_t>("conveyor/row", H5T_NATIVE_UINT32, n, 1);
+  table.column_of = reader.data<std::uint32_t>("conveyor/column", H5T_NATIVE_UINT32, n, 1);
+  const hsize_t rows = reader.extent("conveyor/mass") / table.columns;
+  table.mass = reader.data<double>("conveyor/mass", H5T_NATIVE_DOUBLE, rows, table.columns);
+  table.constant = reader.data<double>("conveyor/constant", H5T_NATIVE_DOUBLE, rows, table.columns);
+  const std::string defect = table.defect(n);
+  if (!defect.empty()) reader.fail("conveyor: " + defect);
+}
+
 // The hash of the data read against the one recorded (for double_double,
 // the stored_state_hash over the values as stored).
 void verify_state_hash(const Reader& reader, const StateRecord& state, const SnapshotMetadata& meta) {
@@ -526,6 +578,7 @@ Snapshot read_snapshot(const std::string& path) {
     state.sponge_buffer_z = reader.buffers("sponge/buffer_z", "sponge/buffer_z_offsets", n);
     state.damped_particle_steps = reader.group_integer("sponge", "damped_particle_steps");
   }
+  read_conveyor(reader, n, state.conveyor);
   verify_state_hash(reader, state, snapshot.metadata);
   return snapshot;
 }

@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <string>
 #include <vector>
 
 namespace revsph {
@@ -48,6 +49,16 @@ public:
       sites.push_back({id, x_[id], depth_[id], particles.mass[slot], particles.eos_constant[slot]});
     }
     conveyor_ = WallConveyor(sites, state.size(), spacing, period_);
+  }
+
+  // The calibration as data (empty before calibrate), and the one a
+  // snapshot stored, used instead of calibrate's; throws InputError when it
+  // cannot serve this scene.
+  const ConveyorTable& calibration() const { return conveyor_.table(); }
+  void use_calibration(const ConveyorTable& table) {
+    const std::string defect = table.defect(conveyed_.size());
+    if (!defect.empty()) throw InputError("restart: the state's conveyor calibration does not fit the scene: " + defect);
+    conveyor_ = WallConveyor(table);
   }
 
   // The walls where they stand after `signed_step` steps at U (m/s).

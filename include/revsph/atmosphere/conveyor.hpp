@@ -19,9 +19,38 @@
 #include <cstdint>
 #include <map>
 #include <stdexcept>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace revsph {
+
+// The calibration as data, what a snapshot stores: the t = 0 mass and K of
+// the wall under the terrain by layer (row) and column, columns `spacing`
+// metres apart, and each particle's row and column by id.
+struct ConveyorTable {
+  double spacing = 0;      // m, between columns
+  std::size_t columns = 0;
+  std::vector<std::uint32_t> row_of, column_of; // by id
+  std::vector<double> mass, constant;           // row x column
+
+  bool empty() const { return mass.empty(); }
+  std::size_t rows() const { return columns ? mass.size() / columns : 0; }
+  friend bool operator==(const ConveyorTable&, const ConveyorTable&) = default;
+
+  // Why the table cannot serve `id_count` particles ("" when it can): the
+  // shapes, and every row and column in range.
+  std::string defect(std::size_t id_count) const {
+    if (columns == 0 || !(spacing > 0) || mass.size() % columns != 0 || constant.size() != mass.size()) {
+      return "its table is not rows x columns";
+    }
+    if (row_of.size() != id_count || column_of.size() != id_count) return "it is not for this many particles";
+    for (std::size_t id = 0; id < id_count; ++id) {
+      if (row_of[id] >= rows() || column_of[id] >= columns) return "a particle's row or column lies outside its table";
+    }
+    return "";
+  }
+};
 
 class WallConveyor {
 public:
@@ -33,34 +62,39 @@ public:
   };
 
   WallConveyor() = default;
+  // A table already made (read from a snapshot; ConveyorTable::defect empty).
+  explicit WallConveyor(ConveyorTable table) : table_(std::move(table)) {}
   // `spacing` is the scene's spacing and `period` the channel length; the
   // columns are those of the setup, period/n apart with n = round(period /
   // spacing). Every layer must hold one particle per column.
-  WallConveyor(const std::vector<Site>& sites, std::size_t id_count, double spacing, double period)
-      : row_of_(id_count, 0), column_of_(id_count, 0) {
-    columns_ = static_cast<std::size_t>(std::max(1LL, std::llround(period / spacing)));
-    spacing_ = period / static_cast<double>(columns_);
+  WallConveyor(const std::vector<Site>& sites, std::size_t id_count, double spacing, double period) {
+    ConveyorTable& t = table_;
+    t.row_of.assign(id_count, 0);
+    t.column_of.assign(id_count, 0);
+    t.columns = static_cast<std::size_t>(std::max(1LL, std::llround(period / spacing)));
+    t.spacing = period / static_cast<double>(t.columns);
     std::map<long long, std::size_t> rows; // depth in 1/1000 spacing -> row
     for (const Site& site : sites) rows.emplace(std::llround(site.depth / spacing * 1000.0), rows.size());
-    mass_.assign(rows.size() * columns_, std::nan(""));
-    constant_.assign(rows.size() * columns_, std::nan(""));
+    t.mass.assign(rows.size() * t.columns, std::nan(""));
+    t.constant.assign(rows.size() * t.columns, std::nan(""));
     for (const Site& site : sites) {
       const std::size_t row = rows.at(std::llround(site.depth / spacing * 1000.0));
-      const long long column = std::llround(site.x / spacing_ - 0.5);
-      if (column < 0 || static_cast<std::size_t>(column) >= columns_ || !std::isnan(mass_[row * columns_ + column])) {
+      const long long column = std::llround(site.x / t.spacing - 0.5);
+      if (column < 0 || static_cast<std::size_t>(column) >= t.columns || !std::isnan(t.mass[row * t.columns + column])) {
         throw std::logic_error("wall conveyor: the wall under the terrain is not one particle per column and layer");
       }
-      row_of_[site.id] = static_cast<std::uint32_t>(row);
-      column_of_[site.id] = static_cast<std::uint32_t>(column);
-      mass_[row * columns_ + column] = site.mass;
-      constant_[row * columns_ + column] = site.constant;
+      t.row_of[site.id] = static_cast<std::uint32_t>(row);
+      t.column_of[site.id] = static_cast<std::uint32_t>(column);
+      t.mass[row * t.columns + column] = site.mass;
+      t.constant[row * t.columns + column] = site.constant;
     }
-    for (double m : mass_) {
+    for (double m : t.mass) {
       if (std::isnan(m)) throw std::logic_error("wall conveyor: a wall layer under the terrain has a gap");
     }
   }
 
-  bool empty() const { return mass_.empty(); }
+  bool empty() const { return table_.empty(); }
+  const ConveyorTable& table() const { return table_; }
 
   // A shift of `shift` metres along x (either sign) in whole columns and
   // the fraction of one beyond: the same for every particle, so a caller
@@ -70,9 +104,9 @@ public:
     double fraction;
   };
   Shift shift_of(double shift) const {
-    const double moved = shift / spacing_;
+    const double moved = shift / table_.spacing;
     const double whole = std::floor(moved);
-    const long long count = static_cast<long long>(columns_);
+    const long long count = static_cast<long long>(table_.columns);
     long long columns = static_cast<long long>(whole) % count;
     if (columns < 0) columns += count;
     return {columns, moved - whole};
@@ -83,19 +117,17 @@ public:
     double mass, constant;
   };
   Values at(std::size_t id, const Shift& shift) const {
-    const std::size_t column = (column_of_[id] + static_cast<std::size_t>(shift.columns)) % columns_;
-    const std::size_t here = row_of_[id] * columns_ + column;
-    const std::size_t next = row_of_[id] * columns_ + (column + 1) % columns_;
+    const std::size_t columns = table_.columns;
+    const std::size_t column = (table_.column_of[id] + static_cast<std::size_t>(shift.columns)) % columns;
+    const std::size_t here = table_.row_of[id] * columns + column;
+    const std::size_t next = table_.row_of[id] * columns + (column + 1) % columns;
     const double f = shift.fraction;
-    return {(1.0 - f) * mass_[here] + f * mass_[next], (1.0 - f) * constant_[here] + f * constant_[next]};
+    return {(1.0 - f) * table_.mass[here] + f * table_.mass[next], (1.0 - f) * table_.constant[here] + f * table_.constant[next]};
   }
   Values at(std::size_t id, double shift) const { return at(id, shift_of(shift)); }
 
 private:
-  double spacing_ = 0;
-  std::size_t columns_ = 0;
-  std::vector<std::uint32_t> row_of_, column_of_; // by id
-  std::vector<double> mass_, constant_;           // row x column, t = 0 values
+  ConveyorTable table_;
 };
 
 } // namespace revsph
