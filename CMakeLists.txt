@@ -36,6 +36,7 @@ endif()
 
 add_library(revsph_core
   src/lattice.cpp
+  src/names.cpp
   src/scene.cpp
   src/scene_values.cpp
   src/setup.cpp

@@ -4,23 +4,6 @@
 
 namespace revsph {
 
-bool parse_integrator(const std::string& text, IntegratorType& type) {
-  if (text == "leapfrog") type = IntegratorType::leapfrog;
-  else if (text == "yoshida4") type = IntegratorType::yoshida4;
-  else if (text == "kahan_li6") type = IntegratorType::kahan_li6;
-  else return false;
-  return true;
-}
-
-std::string integrator_name(IntegratorType type) {
-  switch (type) {
-  case IntegratorType::leapfrog: return "leapfrog";
-  case IntegratorType::yoshida4: return "yoshida4";
-  case IntegratorType::kahan_li6: return "kahan_li6";
-  }
-  return "?";
-}
-
 int integrator_order(IntegratorType type) {
   switch (type) {
   case IntegratorType::leapfrog: return 2;

@@ -5,28 +5,6 @@
 
 namespace revsph {
 
-std::string width_name(Width width) {
-  switch (width) {
-  case Width::int32: return "int32";
-  case Width::int64: return "int64";
-  case Width::int128: return "int128";
-  case Width::checked128: return "checked128";
-  case Width::float64: return "double";
-  case Width::double_double: return "double_double";
-  }
-  return "?";
-}
-
-bool parse_width(const std::string& text, Width& width) {
-  for (Width candidate : {Width::int32, Width::int64, Width::int128, Width::checked128, Width::float64, Width::double_double}) {
-    if (text == width_name(candidate)) {
-      width = candidate;
-      return true;
-    }
-  }
-  return false;
-}
-
 std::string decimal(int128 value) {
   const bool negative = value < 0;
   std::string digits;

@@ -1,4 +1,5 @@
 #include "revsph/scene.hpp"
+#include "revsph/names.hpp"
 #include "revsph/scene_values.hpp"
 
 #include <algorithm>
@@ -9,40 +10,6 @@
 #include <sstream>
 
 namespace revsph {
-
-bool parse_kernel(const std::string& text, KernelType& type) {
-  if (text == "wendland_c2") type = KernelType::wendland_c2;
-  else if (text == "cubic_spline") type = KernelType::cubic_spline;
-  else return false;
-  return true;
-}
-std::string kernel_name(KernelType type) {
-  return type == KernelType::wendland_c2 ? "wendland_c2" : "cubic_spline";
-}
-bool parse_density_method(const std::string& text, DensityMethod& method) {
-  if (text == "summation") method = DensityMethod::summation;
-  else if (text == "continuity") method = DensityMethod::continuity;
-  else return false;
-  return true;
-}
-std::string density_method_name(DensityMethod method) {
-  return method == DensityMethod::summation ? "summation" : "continuity";
-}
-bool parse_eos(const std::string& text, EosType& type) {
-  if (text == "liquid") type = EosType::liquid;
-  else if (text == "ideal_gas") type = EosType::ideal_gas;
-  else if (text == "isothermal") type = EosType::isothermal;
-  else return false;
-  return true;
-}
-std::string eos_name(EosType type) {
-  switch (type) {
-  case EosType::liquid: return "liquid";
-  case EosType::ideal_gas: return "ideal_gas";
-  case EosType::isothermal: return "isothermal";
-  }
-  return "?";
-}
 
 std::string one_line(const std::string& text) {
   std::string out;
@@ -112,6 +79,12 @@ bool plain_name(const std::string& name) {
 }
 
 namespace {
+
+// Every default a reader falls back on is the default-constructed Scene's.
+const Scene& defaults() {
+  static const Scene scene;
+  return scene;
+}
 
 const std::set<std::string>& scene_sections() {
   static const std::set<std::string> sections = {"scene", "domain", "particles", "kernel", "material",
@@ -219,13 +192,13 @@ void check_sections(const SceneDocument& reader) {
 // [scene]: name, description, dimension.
 void read_scene_section(const SceneDocument& reader, Scene& scene) {
   SectionReader about = reader.section("scene");
-  scene.name = about.text("name", "unnamed");
+  scene.name = about.text("name", defaults().name);
   if (!plain_name(scene.name)) {
     about.fail("name", "must be a plain file-name stem: 1 to " + std::to_string(max_name_length) +
                            " letters, digits, '_', '-' or '.', not starting with '.' (it names the output files)");
   }
-  scene.description = about.text("description", "");
-  scene.dimension = static_cast<int>(about.integer("dimension", 2));
+  scene.description = about.text("description", defaults().description);
+  scene.dimension = static_cast<int>(about.integer("dimension", defaults().dimension));
   if (scene.dimension != 2 && scene.dimension != 3) about.fail("dimension", "must be 2 or 3");
   about.reject_unknown_keys();
 }
@@ -234,12 +207,12 @@ void read_scene_section(const SceneDocument& reader, Scene& scene) {
 void read_domain(const SceneDocument& reader, Scene& scene) {
   const int dim = scene.dimension;
   SectionReader domain = reader.section("domain");
-  scene.size = domain.vector("size", {1, 1, 1}, dim);
+  scene.size = domain.vector("size", defaults().size, dim);
   for (int axis = 0; axis < dim; ++axis) {
     if (!(scene.size[axis] > 0)) domain.fail("size", "every extent must be positive");
   }
-  scene.periodic = domain.flags("periodic", {false, false, false}, dim);
-  long long layers = domain.integer("wall_layers", 3);
+  scene.periodic = domain.flags("periodic", defaults().periodic, dim);
+  long long layers = domain.integer("wall_layers", defaults().wall_layers);
   if (layers < 0 || layers > 20) domain.fail("wall_layers", "must be between 0 and 20");
   scene.wall_layers = static_cast<int>(layers);
   domain.reject_unknown_keys();
@@ -248,7 +221,7 @@ void read_domain(const SceneDocument& reader, Scene& scene) {
 // [particles].
 void read_particles(const SceneDocument& reader, Scene& scene) {
   SectionReader particles = reader.section("particles");
-  scene.spacing = particles.number("spacing", 0.01);
+  scene.spacing = particles.number("spacing", defaults().spacing);
   check_positive(particles, "spacing", scene.spacing);
   particles.reject_unknown_keys();
 }
@@ -256,9 +229,9 @@ void read_particles(const SceneDocument& reader, Scene& scene) {
 // [kernel].
 void read_kernel(const SceneDocument& reader, Scene& scene) {
   SectionReader kernel = reader.section("kernel");
-  std::string kernel_text = kernel.text("type", "wendland_c2");
-  if (!parse_kernel(kernel_text, scene.kernel)) kernel.fail("type", "unknown kernel '" + kernel_text + "' (wendland_c2, cubic_spline)");
-  scene.support_factor = kernel.number("support", 3.0);
+  std::string kernel_text = kernel.text("type", kernel_name(defaults().kernel));
+  if (!parse_kernel(kernel_text, scene.kernel)) kernel.fail("type", "unknown kernel '" + kernel_text + "' (" + choices_of<KernelType>() + ")");
+  scene.support_factor = kernel.number("support", defaults().support_factor);
   if (!(scene.support_factor >= 1.0 && scene.support_factor <= 10.0)) kernel.fail("support", "must be between 1 and 10 particle spacings");
   kernel.reject_unknown_keys();
 }
@@ -266,36 +239,40 @@ void read_kernel(const SceneDocument& reader, Scene& scene) {
 // [sph].
 void read_sph(const SceneDocument& reader, Scene& scene) {
   SectionReader sph = reader.section("sph");
-  std::string density_text = sph.text("density", "summation");
-  if (!parse_density_method(density_text, scene.density_method)) sph.fail("density", "unknown density method '" + density_text + "' (summation, continuity)");
+  std::string density_text = sph.text("density", density_method_name(defaults().density_method));
+  if (!parse_density_method(density_text, scene.density_method)) {
+    sph.fail("density", "unknown density method '" + density_text + "' (" + choices_of<DensityMethod>() + ")");
+  }
   sph.reject_unknown_keys();
 }
 
 // [material]: the equation of state and its constants.
 void read_material(const SceneDocument& reader, Scene& scene) {
   SectionReader material = reader.section("material");
-  std::string eos_text = material.text("eos", "liquid");
-  if (!parse_eos(eos_text, scene.eos.type)) material.fail("eos", "unknown equation of state '" + eos_text + "' (liquid, ideal_gas, isothermal)");
-  scene.density = material.number("density", 1000.0);
+  std::string eos_text = material.text("eos", eos_name(defaults().eos.type));
+  if (!parse_eos(eos_text, scene.eos.type)) {
+    material.fail("eos", "unknown equation of state '" + eos_text + "' (" + choices_of<EosType>() + ")");
+  }
+  scene.density = material.number("density", defaults().density);
   check_positive(material, "density", scene.density);
   if (scene.eos.type == EosType::ideal_gas) {
-    scene.eos.gamma = material.number("gamma", 1.4);
+    scene.eos.gamma = material.number("gamma", defaults().eos.gamma);
     if (!(scene.eos.gamma > 1.0)) material.fail("gamma", "must be greater than 1");
-    scene.pressure = material.number("pressure", 1.0e5);
+    scene.pressure = material.number("pressure", defaults().pressure);
     check_positive(material, "pressure", scene.pressure);
   }
   if (scene.eos.type != EosType::liquid) {
-    scene.gas_constant = material.number("gas_constant", 287.05);
+    scene.gas_constant = material.number("gas_constant", defaults().gas_constant);
     check_positive(material, "gas_constant", scene.gas_constant);
-    scene.reference_pressure = material.number("reference_pressure", 1.0e5);
+    scene.reference_pressure = material.number("reference_pressure", defaults().reference_pressure);
     check_positive(material, "reference_pressure", scene.reference_pressure);
-    scene.background_pressure_fraction = material.number("background_pressure_fraction", 0.0);
+    scene.background_pressure_fraction = material.number("background_pressure_fraction", defaults().background_pressure_fraction);
     if (scene.background_pressure_fraction < 0 || scene.background_pressure_fraction > 1) {
       material.fail("background_pressure_fraction", "must be in [0, 1]");
     }
   }
   if (scene.eos.type != EosType::ideal_gas) { // liquid and isothermal: P from c^2
-    scene.eos.sound_speed = material.number("sound_speed", 0.0);
+    scene.eos.sound_speed = material.number("sound_speed", defaults().eos.sound_speed);
     check_positive(material, "sound_speed", scene.eos.sound_speed);
   }
   // Documented keys of another equation of state: said so, not "unknown".
@@ -317,28 +294,29 @@ void read_material(const SceneDocument& reader, Scene& scene) {
 void read_gravity(const SceneDocument& reader, Scene& scene) {
   const int dim = scene.dimension;
   SectionReader gravity = reader.section("gravity");
-  scene.gravity = gravity.vector("acceleration", {0, 0, 0}, dim);
+  scene.gravity = gravity.vector("acceleration", defaults().gravity, dim);
   gravity.reject_unknown_keys();
 }
 
 // [lattice].
 void read_lattice(const SceneDocument& reader, Scene& scene) {
   SectionReader lattice = reader.section("lattice");
-  std::string width_text = lattice.text("width", "auto");
+  const LatticeRequest& fallback = defaults().lattice;
+  std::string width_text = lattice.text("width", fallback.width_automatic ? "auto" : width_name(fallback.width));
   if (width_text == "auto") {
     scene.lattice.width_automatic = true;
   } else if (parse_width(width_text, scene.lattice.width)) {
     scene.lattice.width_automatic = false;
   } else {
-    lattice.fail("width", "unknown width '" + width_text + "' (auto, int32, int64, int128, checked128, double, double_double)");
+    lattice.fail("width", "unknown width '" + width_text + "' (auto, " + choices_of<Width>() + ")");
   }
-  scene.lattice.position_resolution = lattice.number("position_resolution", 1e-9);
+  scene.lattice.position_resolution = lattice.number("position_resolution", fallback.position_resolution);
   check_positive(lattice, "position_resolution", scene.lattice.position_resolution);
-  scene.lattice.velocity_resolution = lattice.number("velocity_resolution", 1e-9);
+  scene.lattice.velocity_resolution = lattice.number("velocity_resolution", fallback.velocity_resolution);
   check_positive(lattice, "velocity_resolution", scene.lattice.velocity_resolution);
-  scene.lattice.max_speed = lattice.number("max_speed", 100.0);
+  scene.lattice.max_speed = lattice.number("max_speed", fallback.max_speed);
   check_positive(lattice, "max_speed", scene.lattice.max_speed);
-  long long headroom = lattice.integer("headroom_bits", 8);
+  long long headroom = lattice.integer("headroom_bits", fallback.headroom_bits);
   if (headroom < 0 || headroom > 64) lattice.fail("headroom_bits", "must be between 0 and 64");
   scene.lattice.headroom_bits = static_cast<int>(headroom);
   lattice.reject_unknown_keys();
@@ -348,21 +326,21 @@ void read_lattice(const SceneDocument& reader, Scene& scene) {
 void read_time(const SceneDocument& reader, Scene& scene) {
   SectionReader time = reader.section("time");
   if (time.has("dt")) {
-    scene.dt = time.number("dt", 0.0);
+    scene.dt = time.number("dt", defaults().dt);
     check_positive(time, "dt", scene.dt);
   }
-  scene.courant = time.number("courant", 0.1);
+  scene.courant = time.number("courant", defaults().courant);
   if (!(scene.courant > 0 && scene.courant <= 2.0)) time.fail("courant", "must be in (0, 2]");
-  scene.steps = time.integer("steps", 1000);
+  scene.steps = time.integer("steps", defaults().steps);
   if (scene.steps < 0) time.fail("steps", "must not be negative");
-  scene.check_stability = time.boolean("check_stability", true);
-  scene.energy_tolerance = time.number("energy_tolerance", 1e-2);
+  scene.check_stability = time.boolean("check_stability", defaults().check_stability);
+  scene.energy_tolerance = time.number("energy_tolerance", defaults().energy_tolerance);
   if (scene.energy_tolerance < 0) time.fail("energy_tolerance", "must not be negative (0 switches the check off)");
-  scene.energy_check_every = time.integer("energy_check_every", 10);
+  scene.energy_check_every = time.integer("energy_check_every", defaults().energy_check_every);
   if (scene.energy_check_every < 1) time.fail("energy_check_every", "must be at least 1 step");
-  std::string integrator_text = time.text("integrator", "leapfrog");
+  std::string integrator_text = time.text("integrator", integrator_name(defaults().integrator));
   if (!parse_integrator(integrator_text, scene.integrator)) {
-    time.fail("integrator", "unknown integrator '" + integrator_text + "' (leapfrog, yoshida4, kahan_li6)");
+    time.fail("integrator", "unknown integrator '" + integrator_text + "' (" + choices_of<IntegratorType>() + ")");
   }
   time.reject_unknown_keys();
 }
@@ -371,28 +349,25 @@ void read_time(const SceneDocument& reader, Scene& scene) {
 void read_initial(const SceneDocument& reader, Scene& scene) {
   const int dim = scene.dimension;
   SectionReader initial = reader.section("initial");
-  std::string velocity_text = initial.text("velocity", "rest");
-  if (velocity_text == "rest") scene.initial_velocity = InitialVelocity::rest;
-  else if (velocity_text == "uniform") scene.initial_velocity = InitialVelocity::uniform;
-  else if (velocity_text == "taylor_green") scene.initial_velocity = InitialVelocity::taylor_green;
-  else if (velocity_text == "random") scene.initial_velocity = InitialVelocity::random;
-  else if (velocity_text == "sound_wave") scene.initial_velocity = InitialVelocity::sound_wave;
-  else initial.fail("velocity", "unknown initial velocity '" + velocity_text + "' (rest, uniform, taylor_green, random, sound_wave)");
+  std::string velocity_text = initial.text("velocity", name_of(defaults().initial_velocity));
+  if (!parse_name(velocity_text, scene.initial_velocity)) {
+    initial.fail("velocity", "unknown initial velocity '" + velocity_text + "' (" + choices_of<InitialVelocity>() + ")");
+  }
   // One wavelength across the box: the wave must close on itself.
   if (scene.initial_velocity == InitialVelocity::sound_wave && !scene.periodic[0]) {
     initial.fail("velocity", "sound_wave needs a periodic first axis (domain.periodic)");
   }
-  scene.uniform_velocity = initial.vector("uniform_velocity", {0, 0, 0}, dim);
-  scene.velocity_amplitude = initial.number("amplitude", 0.0);
+  scene.uniform_velocity = initial.vector("uniform_velocity", defaults().uniform_velocity, dim);
+  scene.velocity_amplitude = initial.number("amplitude", defaults().velocity_amplitude);
   if (scene.velocity_amplitude < 0) initial.fail("amplitude", "must not be negative");
-  scene.hydrostatic = initial.boolean("hydrostatic", false);
+  scene.hydrostatic = initial.boolean("hydrostatic", defaults().hydrostatic);
   if (scene.hydrostatic && scene.eos.type != EosType::liquid) initial.fail("hydrostatic", "only for the liquid equation of state");
-  scene.jitter = initial.number("jitter", 0.0);
+  scene.jitter = initial.number("jitter", defaults().jitter);
   if (scene.jitter < 0 || scene.jitter >= 0.5) initial.fail("jitter", "must be in [0, 0.5) particle spacings");
-  std::string stratification = initial.text("stratification", "none");
+  std::string stratification = initial.text("stratification", defaults().isothermal_atmosphere ? "isothermal" : "none");
   if (stratification == "isothermal") scene.isothermal_atmosphere = true;
   else if (stratification != "none") initial.fail("stratification", "unknown stratification '" + stratification + "' (none, isothermal)");
-  scene.temperature = initial.number("temperature", 250.0);
+  scene.temperature = initial.number("temperature", defaults().temperature);
   check_positive(initial, "temperature", scene.temperature);
   if (scene.isothermal_atmosphere) {
     if (scene.eos.type != EosType::ideal_gas) initial.fail("stratification", "needs the ideal_gas equation of state");
@@ -403,16 +378,16 @@ void read_initial(const SceneDocument& reader, Scene& scene) {
   if (scene.background_pressure_fraction != 0 && !scene.isothermal_atmosphere) {
     reader.section("material").fail("background_pressure_fraction", "needs initial.stratification = \"isothermal\" (the background it subtracts)");
   }
-  scene.relaxation_steps = initial.integer("relaxation_steps", 0);
+  scene.relaxation_steps = initial.integer("relaxation_steps", defaults().relaxation_steps);
   if (scene.relaxation_steps < 0) initial.fail("relaxation_steps", "must not be negative");
-  scene.relaxation_damping = initial.number("relaxation_damping", 0.0);
+  scene.relaxation_damping = initial.number("relaxation_damping", defaults().relaxation_damping);
   if (scene.relaxation_damping < 0 || scene.relaxation_damping >= 1) initial.fail("relaxation_damping", "must be in [0, 1)");
-  scene.density_matching_sweeps = initial.integer("density_matching_sweeps", 0);
+  scene.density_matching_sweeps = initial.integer("density_matching_sweeps", defaults().density_matching_sweeps);
   if (scene.density_matching_sweeps < 0) initial.fail("density_matching_sweeps", "must not be negative");
   if (scene.density_matching_sweeps > 0 && !scene.isothermal_atmosphere) {
     initial.fail("density_matching_sweeps", "needs initial.stratification = \"isothermal\" (the profile it matches)");
   }
-  long long seed = initial.integer("seed", 1);
+  long long seed = initial.integer("seed", static_cast<long long>(defaults().seed));
   if (seed < 0) initial.fail("seed", "must not be negative");
   scene.seed = static_cast<unsigned long long>(seed);
   initial.reject_unknown_keys();
@@ -431,9 +406,9 @@ void read_wave_mode(const SceneDocument& reader, Scene& scene) {
     if (std::fabs(waves - std::round(waves)) > 1e-9 * waves || std::round(waves) < 1) {
       wave.fail("horizontal_wavelength", "the periodic x extent (domain.size) must hold a whole number of wavelengths");
     }
-    mode.vertical_mode = static_cast<int>(wave.integer("vertical_mode", 1));
+    mode.vertical_mode = static_cast<int>(wave.integer("vertical_mode", defaults().wave_mode.vertical_mode));
     if (mode.vertical_mode < 1 || mode.vertical_mode > 1000) wave.fail("vertical_mode", "must be an integer from 1 to 1000");
-    mode.amplitude = wave.number("amplitude", 0.01);
+    mode.amplitude = wave.number("amplitude", defaults().wave_mode.amplitude);
     check_positive(wave, "amplitude", mode.amplitude);
     if (!scene.isothermal_atmosphere) wave.fail("amplitude", "a wave mode needs initial.stratification = \"isothermal\"");
     if (!scene.periodic[0] || scene.periodic[dim - 1]) {
@@ -468,7 +443,7 @@ void read_terrain(const SceneDocument& reader, Scene& scene) {
 // [flow].
 void read_flow(const SceneDocument& reader, Scene& scene) {
   SectionReader flow = reader.section("flow");
-  scene.flow_velocity = flow.number("velocity", 0.0);
+  scene.flow_velocity = flow.number("velocity", defaults().flow_velocity);
   if (scene.flow_velocity != 0) {
     if (!scene.isothermal_atmosphere || !scene.periodic[0]) {
       flow.fail("velocity", "a background flow needs the isothermal atmosphere and a periodic x axis");
@@ -509,13 +484,13 @@ void read_sponge(const SceneDocument& reader, Scene& scene) {
 // [output].
 void read_output(const SceneDocument& reader, Scene& scene) {
   SectionReader output = reader.section("output");
-  scene.output_enabled = output.boolean("enabled", true);
-  scene.output_directory = output.text("directory", "");
-  scene.output_every_steps = output.integer("every_steps", 0);
+  scene.output_enabled = output.boolean("enabled", defaults().output_enabled);
+  scene.output_directory = output.text("directory", defaults().output_directory);
+  scene.output_every_steps = output.integer("every_steps", defaults().output_every_steps);
   if (scene.output_every_steps < 0) output.fail("every_steps", "must not be negative");
-  scene.output_every_time = output.number("every_time", 0.0);
+  scene.output_every_time = output.number("every_time", defaults().output_every_time);
   if (scene.output_every_time < 0) output.fail("every_time", "must not be negative");
-  scene.picture_field = output.text("picture", "speed");
+  scene.picture_field = output.text("picture", defaults().picture_field);
   if (scene.picture_field != "speed" && scene.picture_field != "rho" && scene.picture_field != "P" && scene.picture_field != "kind") {
     output.fail("picture", "unknown field '" + scene.picture_field + "' (speed, rho, P, kind)");
   }

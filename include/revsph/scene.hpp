@@ -38,7 +38,9 @@ bool parse_density_method(const std::string& text, DensityMethod& method);
 std::string density_method_name(DensityMethod method);
 
 struct Scene {
-  std::string name;
+  // The defaults below are those of a scene file that leaves a key out:
+  // the readers (src/scene.cpp) take them from a default-constructed Scene.
+  std::string name = "unnamed";
   std::string description;
   std::string source_path; // file the scene came from, or "<embedded>"
   std::string source_text; // the TOML text as read, before --set overrides
@@ -66,7 +68,7 @@ struct Scene {
   // [material]
   Eos eos;
   double density = 1000.0;  // kg/m^3, reference (liquid) or initial (gas)
-  double pressure = 0.0;    // Pa, initial gas pressure (ideal gas: K = P / rho^gamma)
+  double pressure = 1.0e5;  // Pa, initial gas pressure (ideal gas only: K = P / rho^gamma)
   double gas_constant = 287.05;          // J/(kg K), specific; gas scenes report T = P / (rho R)
   double reference_pressure = 1.0e5;     // Pa, p0 of the potential temperature theta = T (p0/P)^(R/cp)
   // beta of the conservative well-balancing term (terms/background_pressure.hpp);

@@ -16,7 +16,7 @@ struct WaveMode {
   bool enabled = false;
   double horizontal_wavelength = 0.0; // m; the periodic x extent holds a whole number of them
   int vertical_mode = 1;              // n: m = n pi / D, D the domain height
-  double amplitude = 0.0;             // W, m/s
+  double amplitude = 0.01;            // W, m/s
 };
 
 struct WaveModeShape {
