@@ -579,9 +579,99 @@ Scene read_scene(const toml::table& document, const std::string& source) {
   return scene;
 }
 
-std::string too_long(const std::string& source, std::uintmax_t bytes) {
-  return source + ": the scene holds " + std::to_string(bytes) + " bytes; at most " + std::to_string(max_scene_bytes) +
+std::string too_long_reason(std::uintmax_t bytes) {
+  return "the scene holds " + std::to_string(bytes) + " bytes; at most " + std::to_string(max_scene_bytes) +
          " are read (snapshots keep the scene text whole)";
+}
+std::string too_long(const std::string& source, std::uintmax_t bytes) { return source + ": " + too_long_reason(bytes); }
+
+} // namespace
+
+namespace {
+
+// The TOML document of a scene text; a syntax error names the file and line.
+toml::table parse_document(const std::string& text, const std::string& source_name) {
+  try {
+    return toml::parse(text, source_name);
+  } catch (const toml::parse_error& error) {
+    throw InputError(source_name + ":" + std::to_string(error.source().begin.line) + ": " +
+                     std::string(error.description()));
+  }
+}
+
+// The text of a scene file; "" with `error` (what went wrong, without the
+// path) set when it cannot be read.
+std::string read_text_file(const std::string& path, std::string& error) {
+  std::error_code code;
+  if (std::filesystem::is_directory(path, code)) {
+    error = "is a folder, not a scene file";
+    return "";
+  }
+  const auto bytes = std::filesystem::file_size(path, code);
+  if (!code && bytes > max_scene_bytes) {
+    error = too_long_reason(bytes);
+    return "";
+  }
+  std::ifstream file(path, std::ios::binary);
+  if (!file) {
+    error = "cannot open the scene file";
+    return "";
+  }
+  std::stringstream buffer;
+  buffer << file.rdbuf();
+  if (file.bad()) error = "cannot read the scene file";
+  return buffer.str();
+}
+
+// `top` over `base`, key by key within each section; a [[fluid]] list (or
+// anything that is not a section) replaces the base's whole.
+void merge_over(toml::table& base, toml::table& top) {
+  for (auto&& [key, node] : top) {
+    toml::node* below = base.get(key);
+    if (below && below->is_table() && node.is_table()) {
+      for (auto&& [inner_key, value] : *node.as_table()) below->as_table()->insert_or_assign(inner_key, std::move(value));
+    } else {
+      base.insert_or_assign(key, std::move(node));
+    }
+  }
+}
+
+std::string file_identity(const std::string& path) {
+  std::error_code error;
+  const auto canonical = std::filesystem::weakly_canonical(path, error);
+  return error ? std::filesystem::path(path).lexically_normal().string() : canonical.string();
+}
+
+// [scene] base: the scene this one builds on, a path relative to this
+// file's folder. The base (and its own base, first) is read, then this
+// document's keys override its keys. `chain`: the files being read, to
+// refuse a cycle; `bases`: the files read, outermost last.
+void resolve_base(toml::table& document, const std::string& source_name, std::vector<std::string>& chain,
+                  std::vector<std::string>& bases) {
+  toml::table* about = document["scene"].as_table();
+  const toml::node* node = about ? about->get("base") : nullptr;
+  if (!node) return;
+  const std::string where = node_location(*node, source_name) + ": scene.base: ";
+  if (!node->is_string()) throw InputError(where + "must be a string: the path of a scene file, relative to this one");
+  const std::string name = node->as_string()->get();
+  const std::string path = (std::filesystem::path(source_name).parent_path() / name).lexically_normal().string();
+  const std::string identity = file_identity(path);
+  if (std::find(chain.begin(), chain.end(), identity) != chain.end()) {
+    std::string cycle;
+    for (const auto& file : chain) cycle += file + " -> ";
+    throw InputError(where + "'" + name + "' is already being read: a cycle (" + cycle + identity + ")");
+  }
+  std::string error;
+  const std::string text = read_text_file(path, error);
+  if (!error.empty()) throw InputError(where + path + ": " + error);
+  toml::table base = parse_document(text, path);
+  chain.push_back(identity);
+  resolve_base(base, path, chain, bases);
+  chain.pop_back();
+  bases.push_back(path);
+  about->erase("base");
+  merge_over(base, document);
+  document = std::move(base);
 }
 
 } // namespace
@@ -589,36 +679,36 @@ std::string too_long(const std::string& source, std::uintmax_t bytes) {
 Scene parse_scene_text(const std::string& text, const std::string& source_name,
                        const std::vector<std::string>& overrides) {
   if (text.size() > max_scene_bytes) throw InputError(too_long(source_name, text.size()));
-  toml::table document;
-  try {
-    document = toml::parse(text, source_name);
-  } catch (const toml::parse_error& error) {
-    throw InputError(source_name + ":" + std::to_string(error.source().begin.line) + ": " +
-                     std::string(error.description()));
-  }
+  toml::table document = parse_document(text, source_name);
   if (document.empty()) {
     throw InputError(source_name + ": the scene is empty (no section, no key): a scene needs at least one [[fluid]] block");
+  }
+  std::vector<std::string> chain{file_identity(source_name)}, bases;
+  resolve_base(document, source_name, chain, bases);
+  // A scene with bases is kept as one resolved text (what snapshots store),
+  // so a restart needs none of the files.
+  std::string resolved = text;
+  if (!bases.empty()) {
+    std::ostringstream out;
+    out << "# " << source_name << " resolved over its base scenes:";
+    for (auto base = bases.rbegin(); base != bases.rend(); ++base) out << ' ' << *base;
+    out << "\n" << toml::toml_formatter(document) << "\n";
+    resolved = out.str();
+    if (resolved.size() > max_scene_bytes) throw InputError(too_long(source_name, resolved.size()));
   }
   for (const auto& assignment : overrides) apply_override(document, assignment);
   Scene scene = read_scene(document, source_name);
   scene.source_path = source_name;
-  scene.source_text = text;
+  scene.source_text = resolved;
   scene.overrides = overrides;
   return scene;
 }
 
 Scene parse_scene_file(const std::string& path, const std::vector<std::string>& overrides) {
-  std::error_code error;
-  if (std::filesystem::is_directory(path, error)) throw InputError(path + ": is a folder, not a scene file");
-  const auto bytes = std::filesystem::file_size(path, error);
-  if (!error && bytes > max_scene_bytes) throw InputError(too_long(path, bytes));
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw InputError(path + ": cannot open the scene file");
-  std::stringstream buffer;
-  buffer << file.rdbuf();
-  if (file.bad()) throw InputError(path + ": cannot read the scene file");
-
-  return parse_scene_text(buffer.str(), path, overrides);
+  std::string error;
+  const std::string text = read_text_file(path, error);
+  if (!error.empty()) throw InputError(path + ": " + error);
+  return parse_scene_text(text, path, overrides);
 }
 
 } // namespace revsph

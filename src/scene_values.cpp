@@ -8,7 +8,8 @@ std::string node_location(const toml::node& node, const std::string& source_name
   const auto& source = node.source();
   if (source.path && source.path->rfind("--set", 0) == 0) return *source.path;
   if (source.begin.line == 0) return source_name;
-  return source_name + ":" + std::to_string(source.begin.line);
+  // A key from a base scene names the base's file.
+  return (source.path ? *source.path : source_name) + ":" + std::to_string(source.begin.line);
 }
 
 SectionReader::SectionReader(const toml::table* table, std::string section, std::string source_name)

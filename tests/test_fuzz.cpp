@@ -63,8 +63,8 @@ TEST_CASE("mutated scene files parse or are refused with one line, never anythin
   std::vector<std::string> sources;
   for (const auto& entry : std::filesystem::directory_iterator(REVSPH_CASES_DIR)) {
     if (entry.path().extension() != ".toml") continue;
-    std::ifstream in(entry.path());
-    sources.emplace_back(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    // As resolved over its base scenes: the mutants need no other file.
+    sources.push_back(parse_scene_file(entry.path().string(), {}).source_text);
   }
   REQUIRE(!sources.empty());
   std::mt19937_64 random(20261213);

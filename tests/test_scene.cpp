@@ -6,6 +6,7 @@
 #include <regex>
 #include <sstream>
 #include <toml++/toml.h>
+#include <unistd.h>
 
 using namespace revsph;
 
@@ -250,20 +251,16 @@ std::string with_key(const std::string& text, const DocumentedKey& entry) {
   return out.str();
 }
 
-std::string read_case(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 } // namespace
 
 TEST_CASE("every key docs/scene-format.md documents is known to the parser in the section the doc names") {
   const std::vector<DocumentedKey> keys = documented_keys();
   CHECK(keys.size() > 50);
-  // Bases: every scene in cases/, and each equation of state.
+  // Bases: every scene in cases/ (as resolved over its base scenes), and
+  // each equation of state.
   std::vector<std::string> bases;
   for (const auto& entry : std::filesystem::directory_iterator(REVSPH_CASES_DIR)) {
-    if (entry.path().extension() == ".toml") bases.push_back(read_case(entry.path()));
+    if (entry.path().extension() == ".toml") bases.push_back(parse_scene_file(entry.path().string(), {}).source_text);
   }
   bases.push_back(replace(good, "eos = \"liquid\"", "eos = \"isothermal\""));
   bases.push_back(replace(replace(good, "eos = \"liquid\"", "eos = \"ideal_gas\""), "sound_speed = 10.0", "pressure = 1e5"));
@@ -300,6 +297,60 @@ TEST_CASE("an isothermal gas takes material.sound_speed and runs reversibly") {
   CHECK(error_of(replace(text, "sound_speed = 10.0\n", "")).find("material.sound_speed: must be positive") != std::string::npos);
   // Keys of another equation of state are named as such.
   CHECK(error_of(text, {"material.gamma=1.4"}).find("material.gamma: only for eos = \"ideal_gas\"") != std::string::npos);
+}
+
+TEST_CASE("a scene builds on a base scene: its keys override the base's, errors name the file that has the key") {
+  const auto folder = std::filesystem::temp_directory_path() / ("revsph_base_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(folder / "common");
+  const auto write = [&](const std::string& name, const std::string& text) { std::ofstream(folder / name) << text; };
+  write("common/liquid.toml", good);
+  write("scene.toml", "[scene]\nbase = \"common/liquid.toml\"\nname = \"derived\"\n[particles]\nspacing = 0.04\n");
+  const Scene plain = parse_scene_text(good, "good.toml", {});
+  const Scene derived = parse_scene_file((folder / "scene.toml").string(), {});
+  CHECK(derived.name == "derived");
+  CHECK(derived.spacing == 0.04);
+  CHECK(derived.eos.sound_speed == plain.eos.sound_speed); // from the base
+  CHECK(derived.fluid.size() == plain.fluid.size());
+  // The resolved text stands alone (a restart needs no base file) and reads back the same scene.
+  CHECK(toml::parse(derived.source_text)["scene"]["base"].as_string() == nullptr);
+  const Scene again = parse_scene_text(derived.source_text, "snapshot", {});
+  CHECK(again.spacing == derived.spacing);
+  CHECK(again.name == derived.name);
+  CHECK(again.eos.sound_speed == derived.eos.sound_speed);
+  // --set applies after the bases.
+  CHECK(parse_scene_file((folder / "scene.toml").string(), {"particles.spacing=0.05"}).spacing == 0.05);
+
+  // A bad value in the base is named by the base's file and line.
+  write("common/bad.toml", replace(good, "sound_speed = 10.0", "sound_speed = -10.0"));
+  write("bad_base.toml", "[scene]\nbase = \"common/bad.toml\"\n");
+  std::string message;
+  try {
+    parse_scene_file((folder / "bad_base.toml").string(), {});
+  } catch (const InputError& error) {
+    message = error.what();
+  }
+  CHECK(message.find((folder / "common/bad.toml").string() + ":") == 0);
+  CHECK(message.find("material.sound_speed: must be positive") != std::string::npos);
+
+  // A missing base, and a cycle, are refused naming the base key.
+  write("missing.toml", "[scene]\nbase = \"nowhere.toml\"\n");
+  CHECK_THROWS_WITH_AS(parse_scene_file((folder / "missing.toml").string(), {}),
+                       doctest::Contains("missing.toml:2: scene.base: "), InputError);
+  write("a.toml", "[scene]\nbase = \"b.toml\"\n");
+  write("b.toml", "[scene]\nbase = \"a.toml\"\n");
+  CHECK_THROWS_WITH_AS(parse_scene_file((folder / "a.toml").string(), {}), doctest::Contains("a cycle"), InputError);
+  std::filesystem::remove_all(folder);
+}
+
+TEST_CASE("the atmosphere scenes share one base: beta is one edit") {
+  for (const char* name : {"atmosphere_rest", "gravity_wave_modes", "trex_baseline", "trex_reversible"}) {
+    CAPTURE(name);
+    const Scene scene = revsph::testing::case_scene(name);
+    CHECK(scene.background_pressure_fraction == 0.995);
+    std::ifstream in(std::string(REVSPH_CASES_DIR) + "/" + name + ".toml");
+    const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    CHECK(text.find("background_pressure_fraction") == std::string::npos);
+  }
 }
 
 } // TEST_SUITE
