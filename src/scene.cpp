@@ -1,4 +1,5 @@
 #include "revsph/scene.hpp"
+#include "revsph/io/picture.hpp"
 #include "revsph/names.hpp"
 #include "revsph/scene_values.hpp"
 
@@ -491,8 +492,8 @@ void read_output(const SceneDocument& reader, Scene& scene) {
   scene.output_every_time = output.number("every_time", defaults().output_every_time);
   if (scene.output_every_time < 0) output.fail("every_time", "must not be negative");
   scene.picture_field = output.text("picture", defaults().picture_field);
-  if (scene.picture_field != "speed" && scene.picture_field != "rho" && scene.picture_field != "P" && scene.picture_field != "kind") {
-    output.fail("picture", "unknown field '" + scene.picture_field + "' (speed, rho, P, kind)");
+  if (!is_picture_field(scene.picture_field)) {
+    output.fail("picture", "unknown field '" + scene.picture_field + "' (" + picture_fields() + ")");
   }
   output.reject_unknown_keys();
 }

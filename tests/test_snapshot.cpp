@@ -1,6 +1,7 @@
 #include "helpers.hpp"
 
 #include "revsph/failure.hpp"
+#include "revsph/io/picture.hpp"
 #include "revsph/io/snapshot.hpp"
 
 #include <doctest/doctest.h>
@@ -312,6 +313,34 @@ TEST_CASE("the conveyor's calibration travels in the snapshot: a restart uses it
   broken.conveyor.row_of.pop_back();
   auto engine = make_engine(scene, EngineStart::restart);
   CHECK_THROWS_AS(engine->import_state(broken), InputError);
+  std::filesystem::remove_all(folder);
+}
+
+TEST_CASE("the picture of a mountain scene is a window around the crest, stretched, with the stretch stated") {
+  const PictureFrame full = picture_frame(case_scene("trex_baseline"));
+  CHECK(full.lower[0] == doctest::Approx(200000.0 - 60000.0)); // six half-widths either side of the crest
+  CHECK(full.upper[0] == doctest::Approx(200000.0 + 60000.0));
+  CHECK(full.exaggeration == 2.0);
+  CHECK(full.flow_velocity == 20.0);
+  const PictureFrame plain = picture_frame(case_scene("dam_break_coarse"));
+  CHECK(plain.exaggeration == 1.0);
+  CHECK(plain.lower[0] == case_scene("dam_break_coarse").box_lower()[0]);
+
+  const std::string folder = temporary_folder("picture");
+  auto engine = make_engine(random_gas(2));
+  const StateRecord state = engine->export_state();
+  for (const char* field : {"speed", "rho", "P", "kind", "w", "u_minus_U"}) {
+    CAPTURE(field);
+    const std::string path = folder + "/" + field + ".png";
+    const auto [low, high] = write_picture(path, state, field, plain);
+    CHECK(low < high);
+    if (std::string(field) == "w") CHECK(low == -high); // signed fields: symmetric about 0
+    std::ifstream in(path, std::ios::binary);
+    std::string signature(8, '\0');
+    in.read(signature.data(), 8);
+    CHECK(signature == "\x89PNG\r\n\x1a\n");
+  }
+  CHECK_THROWS_AS(write_picture(folder + "/x.png", state, "vorticity", plain), std::invalid_argument);
   std::filesystem::remove_all(folder);
 }
 

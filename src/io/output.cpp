@@ -189,7 +189,7 @@ std::string RunOutput::picture(const StateRecord& state) {
   std::snprintf(name, sizeof name, "_%09lld_", state.steps);
   const std::string path =
       (std::filesystem::path(directory_) / (scene_.name + name + scene_.picture_field + ".png")).string();
-  write_picture(path, state, scene_.picture_field, scene_.box_lower(), scene_.box_upper());
+  write_picture(path, state, scene_.picture_field, picture_frame(scene_));
   return path;
 }
 

@@ -1,6 +1,8 @@
-// A PNG picture of a snapshot: particles as dots in the x-y plane coloured
-// by a field (speed, rho, P or kind) on a fixed colour map, with a colour
-// bar. Native, so every run leaves a picture without Python.
+// A PNG picture of a snapshot: particles as dots in the x-z plane coloured
+// by a field on a fixed colour map, with axes (ticks labelled in m or km),
+// a labelled colour bar, and a title naming the field, its units and the
+// vertical exaggeration. Native, so every run leaves a picture without
+// Python.
 #pragma once
 
 #include "revsph/engine.hpp"
@@ -9,11 +11,29 @@
 
 namespace revsph {
 
+// What the picture shows: the region (m, box coordinates; the first and
+// last axes), how much the vertical is stretched against the horizontal
+// (1: true aspect ratio), and U for the field u_minus_U.
+struct PictureFrame {
+  Vector3 lower{0, 0, 0};
+  Vector3 upper{1, 1, 1};
+  double exaggeration = 1.0;
+  double flow_velocity = 0.0; // m/s
+};
+
+// The frame of a scene: the whole box at true aspect ratio, or for a scene
+// with terrain a window of six ridge half-widths either side of the crest
+// (at most the channel), stretched vertically so it can be read.
+PictureFrame picture_frame(const Scene& scene);
+
 // Throws std::invalid_argument for an unknown field, std::runtime_error on
 // an I/O error. Returns the colour range used.
 std::pair<double, double> write_picture(const std::string& path, const StateRecord& state, const std::string& field,
-                                        const Vector3& box_lower, const Vector3& box_upper);
+                                        const PictureFrame& frame);
 
+// speed, rho, P, kind, w (the vertical velocity) or u_minus_U (the
+// horizontal velocity less the background flow).
 bool is_picture_field(const std::string& field);
+std::string picture_fields(); // "speed, rho, P, kind, w, u_minus_U"
 
 } // namespace revsph
