@@ -199,6 +199,8 @@ void read_scene_section(const SceneDocument& reader, Scene& scene) {
                            " letters, digits, '_', '-' or '.', not starting with '.' (it names the output files)");
   }
   scene.description = about.text("description", defaults().description);
+  // Bases are resolved with the file, before any --set applies.
+  if (about.has("base")) about.fail("base", "a base scene is read with the scene file; it cannot be set with --set");
   scene.dimension = static_cast<int>(about.integer("dimension", defaults().dimension));
   if (scene.dimension != 2 && scene.dimension != 3) about.fail("dimension", "must be 2 or 3");
   about.reject_unknown_keys();

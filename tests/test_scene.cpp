@@ -319,6 +319,8 @@ TEST_CASE("a scene builds on a base scene: its keys override the base's, errors 
   CHECK(again.eos.sound_speed == derived.eos.sound_speed);
   // --set applies after the bases.
   CHECK(parse_scene_file((folder / "scene.toml").string(), {"particles.spacing=0.05"}).spacing == 0.05);
+  CHECK_THROWS_WITH_AS(parse_scene_file((folder / "scene.toml").string(), {"scene.base=other.toml"}),
+                       doctest::Contains("scene.base: a base scene is read with the scene file"), InputError);
 
   // A bad value in the base is named by the base's file and line.
   write("common/bad.toml", replace(good, "sound_speed = 10.0", "sound_speed = -10.0"));
