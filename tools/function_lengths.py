@@ -15,7 +15,7 @@ import re
 
 CONTROL = re.compile(r"^\s*(if|for|while|switch|catch|do|else|try)\b")
 TYPE = re.compile(r"\b(struct|class|union|enum|namespace)\b[^()]*$")
-NAME = re.compile(r"([~\w:<>]+)\s*\([^()]*(?:\([^()]*\)[^()]*)*\)\s*(?:const|override|final|noexcept|mutable|->[^{]*|:[^{]*|\s)*$",
+NAME = re.compile(r"((?:[~\w]+(?:<[^<>()]*>)?::)*[~\w]+)\s*\([^()]*(?:\([^()]*\)[^()]*)*\)\s*(?:const|override|final|noexcept|mutable|->[^{]*|:[^{]*|\s)*$",
                   re.S)
 
 
