@@ -1,6 +1,7 @@
 #include "helpers.hpp"
 
 #include "revsph/failure.hpp"
+#include "revsph/io/picture.hpp"
 #include "revsph/io/snapshot.hpp"
 
 #include <doctest/doctest.h>
@@ -265,6 +266,82 @@ TEST_CASE("a double_double snapshot is read back, checked against the hash of th
   CHECK(hash_state(snapshot.state) == hash_state(state));
   // Control: the engine's hash is over both halves, so it differs from the stored values' hash.
   CHECK(hash_state(snapshot.state) != engine->state_hash());
+}
+
+// A small T-REX channel: conveyed walls over the ridge, their calibration
+// made after density matching.
+static Scene conveyor_channel(int matching_sweeps) {
+  return case_scene("trex_baseline", {"domain.size=[60000.0,26000.0]", "terrain.crest=30000.0", "particles.spacing=1000.0",
+                                      "initial.relaxation_steps=10",
+                                      "initial.density_matching_sweeps=" + std::to_string(matching_sweeps)});
+}
+
+static std::uint64_t restarted_hash(const Scene& scene, const StateRecord& record, long long steps) {
+  auto engine = make_engine(scene, EngineStart::restart);
+  engine->import_state(record);
+  engine->advance(steps);
+  return engine->state_hash();
+}
+
+TEST_CASE("the conveyor's calibration travels in the snapshot: a restart uses it, not its own setup's") {
+  const std::string folder = temporary_folder("conveyor");
+  const Scene scene = conveyor_channel(5);
+  auto straight = make_engine(scene);
+  straight->advance(20);
+  auto first = make_engine(scene);
+  first->advance(10);
+  const StateRecord record = first->export_state();
+  REQUIRE_FALSE(record.conveyor.empty());
+  const std::string path = folder + "/at10.h5";
+  write_snapshot(path, record, metadata_of(scene, *first));
+  const Snapshot snapshot = read_snapshot(path);
+  CHECK(snapshot.state.conveyor == record.conveyor);
+  CHECK(restarted_hash(scene, snapshot.state, 10) == straight->state_hash());
+
+  // A setup that calibrates differently (other density matching): with the
+  // stored table the restart continues the run exactly; a state without one
+  // (as older snapshots are) falls back on the setup's own, which differs.
+  const Scene other_setup = conveyor_channel(2);
+  CHECK(restarted_hash(other_setup, snapshot.state, 10) == straight->state_hash());
+  StateRecord without_table = snapshot.state;
+  without_table.conveyor = ConveyorTable{};
+  CHECK(restarted_hash(scene, without_table, 10) == straight->state_hash());
+  CHECK(restarted_hash(other_setup, without_table, 10) != straight->state_hash());
+
+  // A table that cannot serve the scene is refused.
+  StateRecord broken = snapshot.state;
+  broken.conveyor.row_of.pop_back();
+  auto engine = make_engine(scene, EngineStart::restart);
+  CHECK_THROWS_AS(engine->import_state(broken), InputError);
+  std::filesystem::remove_all(folder);
+}
+
+TEST_CASE("the picture of a mountain scene is a window around the crest, stretched, with the stretch stated") {
+  const PictureFrame full = picture_frame(case_scene("trex_baseline"));
+  CHECK(full.lower[0] == doctest::Approx(200000.0 - 60000.0)); // six half-widths either side of the crest
+  CHECK(full.upper[0] == doctest::Approx(200000.0 + 60000.0));
+  CHECK(full.exaggeration == 2.0);
+  CHECK(full.flow_velocity == 20.0);
+  const PictureFrame plain = picture_frame(case_scene("dam_break_coarse"));
+  CHECK(plain.exaggeration == 1.0);
+  CHECK(plain.lower[0] == case_scene("dam_break_coarse").box_lower()[0]);
+
+  const std::string folder = temporary_folder("picture");
+  auto engine = make_engine(random_gas(2));
+  const StateRecord state = engine->export_state();
+  for (const char* field : {"speed", "rho", "P", "kind", "w", "u_minus_U"}) {
+    CAPTURE(field);
+    const std::string path = folder + "/" + field + ".png";
+    const auto [low, high] = write_picture(path, state, field, plain);
+    CHECK(low < high);
+    if (std::string(field) == "w") CHECK(low == -high); // signed fields: symmetric about 0
+    std::ifstream in(path, std::ios::binary);
+    std::string signature(8, '\0');
+    in.read(signature.data(), 8);
+    CHECK(signature == "\x89PNG\r\n\x1a\n");
+  }
+  CHECK_THROWS_AS(write_picture(folder + "/x.png", state, "vorticity", plain), std::invalid_argument);
+  std::filesystem::remove_all(folder);
 }
 
 } // TEST_SUITE

@@ -2,6 +2,7 @@
 // dimension and number type chosen once, here, at the top.
 #pragma once
 
+#include "revsph/atmosphere/conveyor.hpp"
 #include "revsph/information_buffer.hpp"
 #include "revsph/lattice.hpp"
 #include "revsph/scene.hpp"
@@ -29,6 +30,7 @@ struct CompareReport {
   std::string max_lattice_difference = "0"; // lattice units (integer); metres for the float reference
   double max_position_difference = 0;       // m
   std::int64_t buffers_differing = 0;       // particles whose dissipation buffers differ
+  std::int64_t state_differing = 0;         // particles whose q, p or buffers differ
   bool exact = true;
 };
 
@@ -88,6 +90,9 @@ struct StateRecord {
   long long damped_particle_steps = 0;
   std::vector<double> temperature;           // K, gas scenes only (else empty)
   std::vector<double> potential_temperature; // K, gas scenes only
+  // The conveyed walls' calibration (empty without terrain): a restart
+  // uses it rather than the one its own setup computes.
+  ConveyorTable conveyor;
   std::size_t size() const { return id.size(); }
 };
 

@@ -39,11 +39,7 @@ public:
   void advance(long long steps, const ProgressCallback& progress) override;
   void flip_momenta() override;
   // Positions and momenta, then the dissipation buffers (when the scene has them).
-  std::uint64_t state_hash() override {
-    StateHash hash = hash_positions_and_momenta(state_);
-    if (atmosphere_.reversible_damping.enabled()) atmosphere_.reversible_damping.mix_into(hash);
-    return hash.value();
-  }
+  std::uint64_t state_hash() override { return hash_of(live_view()); }
   std::vector<std::string> total_momentum() const override { return total_momentum_of(state_); }
   EnergyReport energy() override {
     ensure_forces();
@@ -58,16 +54,8 @@ public:
   double energy_change_max() const override { return energy_watch_.largest; }
   void check_energy() override;
   std::pair<Vector3, Vector3> fluid_bounds() const override { return fluid_bounds_of(state_); }
-  void save_reference() override {
-    reference_.save(state_);
-    reference_buffers_ = atmosphere_.reversible_damping;
-  }
-  CompareReport compare_to_reference() override {
-    CompareReport report = reference_.compare(state_);
-    report.buffers_differing = atmosphere_.reversible_damping.particles_differing(reference_buffers_);
-    report.exact = report.exact && report.buffers_differing == 0;
-    return report;
-  }
+  void save_reference() override { reference_.save(live_view()); }
+  CompareReport compare_to_reference() override { return compare_to(live_view(), reference_); }
   const EngineInfo& info() const override { return info_; }
   long long steps_done() const override { return steps_; }
   double time() const override { return static_cast<double>(signed_steps_) * dt_; }
@@ -78,6 +66,10 @@ public:
   bool stop_requested() const override { return stop_ != 0; }
 
 private:
+  // The state and its dissipation buffers in id order, for the hash and the comparison.
+  LatticeView<Dim, Number> live_view() {
+    return view_of(state_, atmosphere_.reversible_damping.buffers_x(), atmosphere_.reversible_damping.buffers_z());
+  }
   void step();
   // Forces for a kick of `kick` dt (the first kick of a step unless told
   // otherwise); `sorted` skips the sort when the particles were sorted at
@@ -114,6 +106,13 @@ private:
   void negate_momenta();
   // Undoes the last `steps` whole steps: flip, step, flip.
   void rewind(long long steps);
+  // The conveyor calibration a state holds replaces the one this setup
+  // computed; a state without one (an older snapshot) keeps it.
+  void import_calibration(const StateRecord& record) {
+    if (record.conveyor.empty()) return;
+    if (!scene_.terrain.enabled) throw InputError("restart: the state holds a conveyor calibration, the scene has no terrain");
+    atmosphere_.walls.use_calibration(record.conveyor);
+  }
   // Damped steps before t = 0 (irreversible, a setup step).
   void relax(long long steps, double damping);
 
@@ -129,8 +128,7 @@ private:
   Atmosphere<Dim, Number> atmosphere_;
   PairViscosity<Dim, Number> viscosity_; // holds its buffers in atmosphere_.reversible_damping
   FailureSlot failure_;
-  ReferenceState<Dim, Number> reference_;
-  ReversibleDamping<Dim, Number> reference_buffers_; // the buffers at save_reference
+  ReferenceState<Dim, Number> reference_; // the state at save_reference
 
   long long steps_ = 0;
   long long signed_steps_ = 0;
@@ -513,6 +511,7 @@ StateRecord Simulation<Dim, Number>::export_state() {
   record.energy_reference = energy_watch_.reference;
   record.energy_scale = energy_watch_.scale;
   export_particles(state_, forces_, scene_, record);
+  record.conveyor = atmosphere_.walls.calibration();
   atmosphere_.reversible_damping.export_buffers(record);
   return record;
 }
@@ -520,6 +519,7 @@ StateRecord Simulation<Dim, Number>::export_state() {
 template <int Dim, class Number>
 void Simulation<Dim, Number>::import_state(const StateRecord& record) {
   import_particles(state_, info_.lattice, record);
+  import_calibration(record);
   atmosphere_.reversible_damping.import_buffers(record);
   steps_ = record.steps;
   signed_steps_ = record.signed_steps;

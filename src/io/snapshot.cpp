@@ -1,5 +1,4 @@
 #include "revsph/io/snapshot.hpp"
-#include "revsph/state_hash.hpp"
 
 #include <cstdio>
 #include <fstream>
@@ -14,28 +13,6 @@ std::string hex64(std::uint64_t value) {
   char buffer[20];
   std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(value));
   return buffer;
-}
-
-std::uint64_t hash_state(const StateRecord& state) {
-  StateHash hash;
-  const bool lattice = !is_floating(state.width);
-  for (std::size_t i = 0; i < state.size(); ++i) {
-    for (int axis = 0; axis < state.dimension; ++axis) {
-      if (lattice) {
-        hash.mix(state.position[axis][i]);
-        hash.mix(state.momentum[axis][i]);
-      } else {
-        hash.mix(state.position_real[axis][i]);
-        hash.mix(state.momentum_real[axis][i]);
-      }
-    }
-  }
-  // The dissipation buffers after the particles, as the engine's hash takes them.
-  for (std::size_t i = 0; i < state.sponge_buffer_x.size(); ++i) {
-    state.sponge_buffer_x[i].mix_into(hash);
-    state.sponge_buffer_z[i].mix_into(hash);
-  }
-  return hash.value();
 }
 
 namespace {
@@ -161,9 +138,9 @@ void write_sponge_buffers(hid_t file, const StateRecord& state) {
   attribute_int(group, "damped_particle_steps", state.damped_particle_steps);
 }
 
-void write_contents(hid_t file, const StateRecord& state, const SnapshotMetadata& metadata) {
-  const std::size_t n = state.size();
-  const int dim = state.dimension;
+// The file's attributes: what the snapshot is, the scene and program that
+// wrote it, and the lattice, step and time to continue from.
+void write_attributes(hid_t file, const StateRecord& state, const SnapshotMetadata& metadata) {
   attribute_string(file, "format", "revsph-snapshot");
   attribute_int(file, "format_version", snapshot_format_version);
   attribute_string(file, "case", metadata.case_name);
@@ -177,7 +154,7 @@ void write_contents(hid_t file, const StateRecord& state, const SnapshotMetadata
   // double_double values are stored rounded to double: the engine's hash
   // (over both halves) cannot be recomputed from them, this one can.
   if (state.width == Width::double_double) attribute_string(file, "stored_state_hash", hex64(hash_state(state)));
-  attribute_int(file, "dimension", dim);
+  attribute_int(file, "dimension", state.dimension);
   attribute_string(file, "lattice_width", width_name(state.width));
   attribute_int(file, "lattice_bits", is_floating(state.width) ? 0 : width_bits(state.width));
   attribute_int(file, "position_quantum_exponent", state.quanta.position_exponent);
@@ -187,11 +164,16 @@ void write_contents(hid_t file, const StateRecord& state, const SnapshotMetadata
   attribute_int(file, "direction", state.direction);
   attribute_double(file, "energy_reference", state.energy_reference);
   attribute_double(file, "energy_scale", state.energy_scale);
-  attribute_int(file, "particles", static_cast<long long>(n));
+  attribute_int(file, "particles", static_cast<long long>(state.size()));
   attribute_double(file, "time", metadata.time);
   attribute_double(file, "dt", metadata.dt);
   attribute_number(file, "box_lower", H5T_NATIVE_DOUBLE, metadata.box_lower.data(), 3);
+}
 
+// /state: the exact positions and momenta, (n, dim) each.
+void write_state_group(hid_t file, const StateRecord& state) {
+  const std::size_t n = state.size();
+  const int dim = state.dimension;
   Handle state_group(check_id(H5Gcreate2(file, "state", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "state"), H5Gclose);
   if (is_floating(state.width)) {
     auto q = rows_of<double>(n, dim, dim, [&](int a, std::size_t i) { return state.position_real[a][i]; });
@@ -216,15 +198,22 @@ void write_contents(hid_t file, const StateRecord& state, const SnapshotMetadata
     dataset(state_group, "momentum_low", H5T_NATIVE_UINT64, H5T_STD_U64LE,
             rows_of<std::uint64_t>(n, dim, dim, [&](int a, std::size_t i) { return low(state.momentum[a][i]); }), n, dim, nullptr);
   }
+}
 
+// /particles: ids, kinds and the per-particle constants.
+void write_particles_group(hid_t file, const StateRecord& state) {
+  const std::size_t n = state.size();
   Handle particles(check_id(H5Gcreate2(file, "particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "particles"), H5Gclose);
   dataset(particles, "id", H5T_NATIVE_INT64, H5T_STD_I64LE, state.id, n, 1, nullptr);
   dataset(particles, "kind", H5T_NATIVE_UINT8, H5T_STD_U8LE, state.kind, n, 1, "0 fluid, 1 wall");
-  dataset(particles, "mass", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, state.mass, n, 1, dim == 2 ? "kg per m of depth" : "kg");
+  dataset(particles, "mass", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, state.mass, n, 1, state.dimension == 2 ? "kg per m of depth" : "kg");
   dataset(particles, "constant", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, state.constant, n, 1, "rho0 kg/m^3 (liquid) or K (ideal gas)");
+}
 
-  // Viewing fields: x and v always with 3 columns (z = 0 in 2D) for XDMF.
-  if (!state.sponge_buffer_x.empty()) write_sponge_buffers(file, state);
+// /fields, for viewing: x and v always with 3 columns (z = 0 in 2D) for XDMF.
+void write_fields_group(hid_t file, const StateRecord& state) {
+  const std::size_t n = state.size();
+  const int dim = state.dimension;
   Handle fields(check_id(H5Gcreate2(file, "fields", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "fields"), H5Gclose);
   dataset(fields, "x", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE,
           rows_of<double>(n, 3, dim, [&](int a, std::size_t i) { return state.x[a][i]; }), n, 3, "m");
@@ -245,6 +234,30 @@ void write_contents(hid_t file, const StateRecord& state, const SnapshotMetadata
   }
   std::vector<double> kind_field(state.kind.begin(), state.kind.end());
   dataset(fields, "kind", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, kind_field, n, 1, "0 fluid, 1 wall");
+}
+
+// /conveyor: the conveyed walls' calibration (ConveyorTable), by id and by
+// layer x column.
+void write_conveyor(hid_t file, const ConveyorTable& table) {
+  Handle group(check_id(H5Gcreate2(file, "conveyor", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "conveyor"), H5Gclose);
+  attribute_double(group, "column_spacing", table.spacing);
+  attribute_int(group, "columns", static_cast<long long>(table.columns));
+  const hsize_t n = table.row_of.size();
+  dataset(group, "row", H5T_NATIVE_UINT32, H5T_STD_U32LE, table.row_of, n, 1, "layer of each particle, by id");
+  dataset(group, "column", H5T_NATIVE_UINT32, H5T_STD_U32LE, table.column_of, n, 1, "column of each particle, by id");
+  const hsize_t rows = table.rows();
+  dataset(group, "mass", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, table.mass, rows, table.columns, "kg per m of depth (2D) or kg");
+  dataset(group, "constant", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, table.constant, rows, table.columns,
+          "rho0 kg/m^3 (liquid) or K (ideal gas)");
+}
+
+void write_contents(hid_t file, const StateRecord& state, const SnapshotMetadata& metadata) {
+  write_attributes(file, state, metadata);
+  write_state_group(file, state);
+  write_particles_group(file, state);
+  if (!state.sponge_buffer_x.empty()) write_sponge_buffers(file, state);
+  if (!state.conveyor.empty()) write_conveyor(file, state.conveyor);
+  write_fields_group(file, state);
 }
 
 // ---- reading ----
@@ -313,6 +326,14 @@ struct Reader {
     return value;
   }
   bool has_link(const char* name) const { return H5Lexists(file, name, H5P_DEFAULT) > 0; }
+  double group_real(const char* group_name, const char* name) const {
+    Handle group(H5Gopen2(file, group_name, H5P_DEFAULT), H5Gclose);
+    if (group < 0 || H5Aexists(group, name) <= 0) fail(std::string("missing attribute ") + group_name + "/" + name);
+    Handle attribute(H5Aopen(group, name, H5P_DEFAULT), H5Aclose);
+    double value = 0;
+    if (attribute < 0 || H5Aread(attribute, H5T_NATIVE_DOUBLE, &value) < 0) fail(std::string("cannot read attribute ") + group_name + "/" + name);
+    return value;
+  }
   long long group_integer(const char* group_name, const char* name) const {
     Handle group(H5Gopen2(file, group_name, H5P_DEFAULT), H5Gclose);
     if (group < 0 || H5Aexists(group, name) <= 0) fail(std::string("missing attribute ") + group_name + "/" + name);
@@ -332,6 +353,17 @@ struct Reader {
       out[i] = InformationBuffer::from_bytes(std::span<const std::uint8_t>(bytes.data() + offsets[i], offsets[i + 1] - offsets[i]));
     }
     return out;
+  }
+
+  // The number of values a dataset holds.
+  hsize_t extent(const char* name) const {
+    if (H5Lexists(file, name, H5P_DEFAULT) <= 0) fail(std::string("missing dataset ") + name);
+    Handle set(H5Dopen2(file, name, H5P_DEFAULT), H5Dclose);
+    if (set < 0) fail(std::string("cannot open dataset ") + name);
+    Handle space(H5Dget_space(set), H5Sclose);
+    const hssize_t points = H5Sget_simple_extent_npoints(space);
+    if (points < 0) fail(std::string("cannot read the shape of dataset ") + name);
+    return static_cast<hsize_t>(points);
   }
 
   template <class T>
@@ -387,22 +419,10 @@ void write_snapshot(const std::string& path, const StateRecord& state, const Sna
   }
 }
 
-Snapshot read_snapshot(const std::string& path) {
-  silence_hdf5();
-  struct stat info {};
-  if (stat(path.c_str(), &info) != 0) throw InputError(path + ": cannot open the snapshot file");
-  if (H5Fis_hdf5(path.c_str()) <= 0) throw InputError(path + ": not an HDF5 file (truncated or corrupted?)");
-  Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
-  if (file < 0) throw InputError(path + ": cannot open as HDF5 (truncated or corrupted?)");
-  Reader reader{path, file};
-  if (reader.text("format") != "revsph-snapshot") reader.fail("not a revsph snapshot (format attribute)");
-  const long long version = reader.integer("format_version");
-  if (version != 1 && version != snapshot_format_version) {
-    reader.fail("snapshot format version " + std::to_string(version) + ", this program reads 1 to " + std::to_string(snapshot_format_version));
-  }
-  Snapshot snapshot;
-  SnapshotMetadata& meta = snapshot.metadata;
-  StateRecord& state = snapshot.state;
+namespace {
+
+// The file attributes that describe the run: scene, program, time.
+void read_metadata(const Reader& reader, long long version, SnapshotMetadata& meta) {
   meta.case_name = reader.text("case");
   meta.scene_source = reader.text("scene_source");
   // Version 1 kept the scene text in an attribute (at most 64 KiB).
@@ -415,7 +435,10 @@ Snapshot read_snapshot(const std::string& path) {
   meta.time = reader.real("time");
   meta.dt = reader.real("dt");
   reader.numbers("box_lower", H5T_NATIVE_DOUBLE, meta.box_lower.data(), 3);
+}
 
+// The lattice, counters and particle count of the state; returns the count.
+hsize_t read_counters(const Reader& reader, StateRecord& state) {
   state.dimension = static_cast<int>(reader.integer("dimension"));
   if (state.dimension != 2 && state.dimension != 3) reader.fail("dimension must be 2 or 3");
   if (!parse_width(reader.text("lattice_width"), state.width)) reader.fail("unknown lattice_width");
@@ -430,9 +453,11 @@ Snapshot read_snapshot(const std::string& path) {
   if (reader.has_attribute("energy_scale")) state.energy_scale = reader.real("energy_scale");
   const long long particles = reader.integer("particles");
   if (particles < 0 || particles > (1LL << 32)) reader.fail("particle count out of range");
-  const hsize_t n = static_cast<hsize_t>(particles);
-  const int dim = state.dimension;
+  return static_cast<hsize_t>(particles);
+}
 
+// /particles and the viewing fields the record keeps.
+void read_particles_and_fields(const Reader& reader, hsize_t n, StateRecord& state) {
   state.id = reader.data<std::int64_t>("particles/id", H5T_NATIVE_INT64, n, 1);
   state.kind = reader.data<std::uint8_t>("particles/kind", H5T_NATIVE_UINT8, n, 1);
   state.mass = reader.data<double>("particles/mass", H5T_NATIVE_DOUBLE, n, 1);
@@ -441,7 +466,7 @@ Snapshot read_snapshot(const std::string& path) {
   state.pressure = reader.data<double>("fields/P", H5T_NATIVE_DOUBLE, n, 1);
   auto x = reader.data<double>("fields/x", H5T_NATIVE_DOUBLE, n, 3);
   auto v = reader.data<double>("fields/v", H5T_NATIVE_DOUBLE, n, 3);
-  for (int axis = 0; axis < dim; ++axis) {
+  for (int axis = 0; axis < state.dimension; ++axis) {
     state.x[axis].resize(n);
     state.v[axis].resize(n);
     for (hsize_t i = 0; i < n; ++i) {
@@ -449,17 +474,25 @@ Snapshot read_snapshot(const std::string& path) {
       state.v[axis][i] = v[i * 3 + axis];
     }
   }
-  auto columns = [&](const std::vector<std::int64_t>& high, const std::vector<std::uint64_t>* low,
-                     std::array<std::vector<int128>, 3>& out) {
-    for (int axis = 0; axis < dim; ++axis) {
-      out[axis].resize(n);
-      for (hsize_t i = 0; i < n; ++i) {
-        const std::int64_t h = high[i * dim + axis];
-        out[axis][i] = low ? static_cast<int128>(static_cast<unsigned __int128>(static_cast<int128>(h)) << 64 | (*low)[i * dim + axis])
-                           : static_cast<int128>(h);
-      }
+}
+
+// Row-major (n, dim) columns into per-axis vectors: 64-bit values, or a
+// signed high and an unsigned low half of 128-bit ones.
+void split_columns(const std::vector<std::int64_t>& high, const std::vector<std::uint64_t>* low, hsize_t n, int dim,
+                   std::array<std::vector<int128>, 3>& out) {
+  for (int axis = 0; axis < dim; ++axis) {
+    out[axis].resize(n);
+    for (hsize_t i = 0; i < n; ++i) {
+      const std::int64_t h = high[i * dim + axis];
+      out[axis][i] = low ? static_cast<int128>(static_cast<unsigned __int128>(static_cast<int128>(h)) << 64 | (*low)[i * dim + axis])
+                         : static_cast<int128>(h);
     }
-  };
+  }
+}
+
+// /state: the exact positions and momenta, in the layout of the width.
+void read_state_group(const Reader& reader, hsize_t n, StateRecord& state) {
+  const int dim = state.dimension;
   if (is_floating(state.width)) {
     auto q = reader.data<double>("state/position", H5T_NATIVE_DOUBLE, n, dim);
     auto p = reader.data<double>("state/momentum", H5T_NATIVE_DOUBLE, n, dim);
@@ -472,22 +505,36 @@ Snapshot read_snapshot(const std::string& path) {
       }
     }
   } else if (width_bits(state.width) <= 64) {
-    columns(reader.data<std::int64_t>("state/position", H5T_NATIVE_INT64, n, dim), nullptr, state.position);
-    columns(reader.data<std::int64_t>("state/momentum", H5T_NATIVE_INT64, n, dim), nullptr, state.momentum);
+    split_columns(reader.data<std::int64_t>("state/position", H5T_NATIVE_INT64, n, dim), nullptr, n, dim, state.position);
+    split_columns(reader.data<std::int64_t>("state/momentum", H5T_NATIVE_INT64, n, dim), nullptr, n, dim, state.momentum);
   } else {
     auto position_low = reader.data<std::uint64_t>("state/position_low", H5T_NATIVE_UINT64, n, dim);
     auto momentum_low = reader.data<std::uint64_t>("state/momentum_low", H5T_NATIVE_UINT64, n, dim);
-    columns(reader.data<std::int64_t>("state/position_high", H5T_NATIVE_INT64, n, dim), &position_low, state.position);
-    columns(reader.data<std::int64_t>("state/momentum_high", H5T_NATIVE_INT64, n, dim), &momentum_low, state.momentum);
+    split_columns(reader.data<std::int64_t>("state/position_high", H5T_NATIVE_INT64, n, dim), &position_low, n, dim, state.position);
+    split_columns(reader.data<std::int64_t>("state/momentum_high", H5T_NATIVE_INT64, n, dim), &momentum_low, n, dim, state.momentum);
   }
-  for (hsize_t i = 0; i < n; ++i) {
-    if (state.id[i] != static_cast<std::int64_t>(i)) reader.fail("particle ids are not 0..N-1 in order");
-  }
-  if (reader.has_link("sponge")) {
-    state.sponge_buffer_x = reader.buffers("sponge/buffer_x", "sponge/buffer_x_offsets", n);
-    state.sponge_buffer_z = reader.buffers("sponge/buffer_z", "sponge/buffer_z_offsets", n);
-    state.damped_particle_steps = reader.group_integer("sponge", "damped_particle_steps");
-  }
+}
+
+// /conveyor, when the file has one (snapshots of scenes without terrain,
+// and older ones, do not).
+void read_conveyor(const Reader& reader, hsize_t n, ConveyorTable& table) {
+  if (!reader.has_link("conveyor")) return;
+  table.spacing = reader.group_real("conveyor", "column_spacing");
+  const long long columns = reader.group_integer("conveyor", "columns");
+  if (columns <= 0 || columns > (1LL << 32)) reader.fail("conveyor/columns out of range");
+  table.columns = static_cast<std::size_t>(columns);
+  table.row_of = reader.data<std::uint32_t>("conveyor/row", H5T_NATIVE_UINT32, n, 1);
+  table.column_of = reader.data<std::uint32_t>("conveyor/column", H5T_NATIVE_UINT32, n, 1);
+  const hsize_t rows = reader.extent("conveyor/mass") / table.columns;
+  table.mass = reader.data<double>("conveyor/mass", H5T_NATIVE_DOUBLE, rows, table.columns);
+  table.constant = reader.data<double>("conveyor/constant", H5T_NATIVE_DOUBLE, rows, table.columns);
+  const std::string defect = table.defect(n);
+  if (!defect.empty()) reader.fail("conveyor: " + defect);
+}
+
+// The hash of the data read against the one recorded (for double_double,
+// the stored_state_hash over the values as stored).
+void verify_state_hash(const Reader& reader, const StateRecord& state, const SnapshotMetadata& meta) {
   const std::string recomputed = hex64(hash_state(state));
   if (state.width == Width::double_double) {
     if (!reader.has_attribute("stored_state_hash")) {
@@ -500,6 +547,39 @@ Snapshot read_snapshot(const std::string& path) {
   } else if (recomputed != meta.state_hash) {
     reader.fail("state hash " + recomputed + " of the data read differs from the recorded " + meta.state_hash + " (corrupted file)");
   }
+}
+
+} // namespace
+
+Snapshot read_snapshot(const std::string& path) {
+  silence_hdf5();
+  struct stat info {};
+  if (stat(path.c_str(), &info) != 0) throw InputError(path + ": cannot open the snapshot file");
+  if (H5Fis_hdf5(path.c_str()) <= 0) throw InputError(path + ": not an HDF5 file (truncated or corrupted?)");
+  Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  if (file < 0) throw InputError(path + ": cannot open as HDF5 (truncated or corrupted?)");
+  Reader reader{path, file};
+  if (reader.text("format") != "revsph-snapshot") reader.fail("not a revsph snapshot (format attribute)");
+  const long long version = reader.integer("format_version");
+  if (version != 1 && version != snapshot_format_version) {
+    reader.fail("snapshot format version " + std::to_string(version) + ", this program reads 1 to " + std::to_string(snapshot_format_version));
+  }
+  Snapshot snapshot;
+  StateRecord& state = snapshot.state;
+  read_metadata(reader, version, snapshot.metadata);
+  const hsize_t n = read_counters(reader, state);
+  read_particles_and_fields(reader, n, state);
+  read_state_group(reader, n, state);
+  for (hsize_t i = 0; i < n; ++i) {
+    if (state.id[i] != static_cast<std::int64_t>(i)) reader.fail("particle ids are not 0..N-1 in order");
+  }
+  if (reader.has_link("sponge")) {
+    state.sponge_buffer_x = reader.buffers("sponge/buffer_x", "sponge/buffer_x_offsets", n);
+    state.sponge_buffer_z = reader.buffers("sponge/buffer_z", "sponge/buffer_z_offsets", n);
+    state.damped_particle_steps = reader.group_integer("sponge", "damped_particle_steps");
+  }
+  read_conveyor(reader, n, state.conveyor);
+  verify_state_hash(reader, state, snapshot.metadata);
   return snapshot;
 }
 
