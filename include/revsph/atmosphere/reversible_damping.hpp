@@ -220,24 +220,6 @@ public:
     return {true, bits_total(), bits_max_particle(), damped_particle_steps_};
   }
 
-  // Every buffer in id order, x then z per particle.
-  void mix_into(StateHash& hash) const {
-    for (std::size_t id = 0; id < buffer_x_.size(); ++id) {
-      buffer_x_[id].mix_into(hash);
-      buffer_z_[id].mix_into(hash);
-    }
-  }
-
-  // Particles whose buffers differ from those of `other` (the same scene).
-  std::int64_t particles_differing(const ReversibleDamping& other) const {
-    std::int64_t differing = 0;
-    for (std::size_t id = 0; id < buffer_x_.size(); ++id) {
-      const bool same = id < other.buffer_x_.size() && buffer_x_[id] == other.buffer_x_[id] && buffer_z_[id] == other.buffer_z_[id];
-      differing += !same;
-    }
-    return differing;
-  }
-
   void export_buffers(StateRecord& record) const {
     record.sponge_buffer_x = buffer_x_;
     record.sponge_buffer_z = buffer_z_;
