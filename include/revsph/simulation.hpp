@@ -3,8 +3,8 @@
 //   kick  p += K(q)   K: rounded pair impulses, a function of positions only
 //   drift q += D(p)   D(p) = round(p dp dt / (m dq)), odd in p
 // so that flip, step, flip undoes a step bit for bit. The state lives in
-// lattice_state.hpp, K(q) in forces.hpp, the setup in lattice_setup.hpp and
-// atmosphere/, the read-only views in diagnostics.hpp.
+// lattice_state.hpp, K(q) in forces.hpp, the setup in simulation_setup.hpp,
+// lattice_setup.hpp and atmosphere/, the read-only views in diagnostics.hpp.
 #pragma once
 
 #include "revsph/atmosphere/atmosphere.hpp"
@@ -113,6 +113,9 @@ private:
     if (!scene_.terrain.enabled) throw InputError("restart: the state holds a conveyor calibration, the scene has no terrain");
     atmosphere_.walls.use_calibration(record.conveyor);
   }
+  // The sponge, the lateral zones and the pair viscosity, reversible
+  // (buffered) or not, and the lines `info` lists them under.
+  void set_up_dissipation(const Scene& scene);
   // Damped steps before t = 0 (irreversible, a setup step).
   void relax(long long steps, double damping);
 
@@ -140,113 +143,6 @@ private:
 };
 
 // ---------------------------------------------------------------------------
-
-template <int Dim, class Number>
-Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lattice, EngineStart start)
-    : scene_(scene), dt_(scene.time_step()), forces_(scene, scene.time_step()) {
-  info_.lattice = lattice;
-  info_.dt = dt_;
-  info_.support_radius = scene.support_radius();
-  if constexpr (!Traits::is_lattice) {
-    info_.irreversible_terms.push_back(std::string("plain ") + Traits::name + " state (no lattice): rounding is not reversible");
-  }
-  substep_ = substeps(scene.integrator);
-  kick_scale_ = kick_scales(scene.integrator);
-  if (forces_.background.active()) {
-    std::ostringstream text;
-    text << "well-balanced: " << forces_.background.fraction << " of the isothermal background pressure subtracted in the pair force";
-    info_.terms.push_back(text.str());
-  }
-
-  // Particles onto the lattice. The real-coordinate set is freed before the
-  // step buffers are allocated, to keep the peak memory down.
-  auto initial = std::make_unique<InitialParticles>(generate_particles(scene));
-  build_lattice_state(scene, lattice, *initial, state_);
-  drift_scale_ = dt_ * state_.momentum_quantum / state_.position_quantum;
-  forces_.impulse_scale = kick_scale_.front() * dt_ / state_.momentum_quantum;
-  info_.cells = state_.grid.cells();
-  for (Kind kind : state_.particles.kind) (kind == Kind::fluid ? info_.fluid_particles : info_.wall_particles)++;
-  info_.particle_mass = state_.size() ? state_.particles.mass[0] : 0.0;
-  if (scene.terrain.enabled) {
-    atmosphere_.walls = ConveyedWalls<Dim, Number>(scene, *initial);
-    // The same formula as during the run, so a roundtrip ends on the same bits.
-    atmosphere_.walls.place(state_, 0.0, 0, dt_);
-  }
-  atmosphere_.sponge = scene.sponge;
-  atmosphere_.lateral_zones = scene.lateral_zones;
-  // The floating references have no lattice to keep bits of: their damping is the irreversible one.
-  const bool reversible_damping = (scene.sponge.enabled ? scene.sponge.reversible : scene.lateral_zones.reversible);
-  if ((scene.sponge.enabled || scene.lateral_zones.enabled) && reversible_damping && Traits::is_lattice) {
-    atmosphere_.reversible_damping = ReversibleDamping<Dim, Number>(scene.sponge, scene.lateral_zones, state_, dt_);
-  }
-  if (scene.viscosity > 0) {
-    if (!Traits::is_lattice || Dim != 2) throw InputError("sph.viscosity: needs a 2D scene on a lattice width");
-    viscosity_ = PairViscosity<Dim, Number>(scene.viscosity, scene.kernel, scene.support_radius(), scene.signal_speed(),
-                                            std::pow(scene.spacing, Dim), dt_);
-    atmosphere_.reversible_damping.hold_buffers(state_.size());
-    info_.terms.push_back(viscosity_.describe());
-  }
-  const std::vector<double> hydrostatic_by_id = std::move(initial->hydrostatic_pressure);
-  const std::vector<double> entropy_by_id = std::move(initial->entropy);
-  initial.reset();
-  state_.allocate_buffers();
-
-  // Per-particle constants from the initial SPH density on the lattice.
-  state_.sort_by_cell();
-  forces_.density(state_);
-  if (scene.density_matching_sweeps > 0) {
-    info_.setup_steps.push_back(match_profile_density(state_, forces_, scene, scene.density_matching_sweeps));
-  }
-  assign_eos_constants(scene, forces_, state_, hydrostatic_by_id, entropy_by_id);
-  if (scene.terrain.enabled) atmosphere_.walls.calibrate(state_, scene.spacing);
-  if (scene.density_method == DensityMethod::continuity) {
-    // From here on the summation density at t = 0 is the state's start value.
-    state_.continuity = true;
-    info_.terms.push_back("continuity-equation density (classical WCSPH, thesis eq. 1.51a): rho is a state variable, "
-                          "advanced by half a drift's worth before and after each drift in integer counts, so the step "
-                          "stays reversible; it is not a function of the positions, so no Hamiltonian is conserved exactly");
-  }
-  compute_forces();
-  if (scene.relaxation_steps > 0 && start == EngineStart::fresh) relax(scene.relaxation_steps, scene.relaxation_damping);
-  if (scene.wave_mode.enabled) info_.setup_steps.push_back(excite_wave_mode(state_, scene));
-  if (scene.flow_velocity != 0.0) {
-    info_.terms.push_back(start_flow(state_, scene));
-    atmosphere_.flow_velocity = scene.flow_velocity;
-    atmosphere_.walls_moving = scene.terrain.enabled;
-  }
-  if (atmosphere_.reversible_damping.enabled()) {
-    for (const std::string& line : atmosphere_.reversible_damping.describe(scene.sponge, scene.lateral_zones)) info_.terms.push_back(line);
-  } else {
-    if (scene.sponge.enabled) info_.irreversible_terms.push_back(describe_sponge(scene.sponge) + ": irreversible");
-    if (scene.lateral_zones.enabled) info_.irreversible_terms.push_back(describe_lateral_zones(scene.lateral_zones) + ": irreversible");
-  }
-
-  // The floor: 1e-6 M c^2, about the internal energy of a 0.1% compression
-  // of all the fluid; it matters only for scenes that start almost without energy.
-  energy_floor_ = 1e-6 * fluid_mass_of(state_) * scene.signal_speed() * scene.signal_speed();
-  energy_watch_.tolerance = scene.energy_tolerance;
-  energy_watch_.every = scene.energy_check_every;
-  energy_watch_.dissipative = scene.viscosity > 0;
-  energy_watch_.start(energy(), energy_floor_, steps_);
-}
-
-template <int Dim, class Number>
-void Simulation<Dim, Number>::relax(long long steps, double damping) {
-  for (long long n = 0; n < steps; ++n) {
-    step();
-    damp_momenta(state_, damping);
-  }
-  std::ostringstream text;
-  text << "relaxation: " << steps << " damped steps (damping " << damping << " per step), max speed left "
-       << max_speed() << " m/s";
-  info_.setup_steps.push_back(text.str());
-  // t = 0 is the relaxed state, with empty dissipation buffers.
-  atmosphere_.reversible_damping.clear();
-  steps_ = 0;
-  signed_steps_ = 0;
-  max_speed_seen_ = 0;
-}
-
 template <int Dim, class Number>
 void Simulation<Dim, Number>::kick(int sign) {
   auto& particles = state_.particles;
@@ -499,37 +395,7 @@ void Simulation<Dim, Number>::rewind(long long steps) {
   steps_ -= done;
 }
 
-template <int Dim, class Number>
-StateRecord Simulation<Dim, Number>::export_state() {
-  ensure_forces();
-  StateRecord record;
-  record.width = info_.lattice.width;
-  record.quanta = info_.lattice.quanta;
-  record.steps = steps_;
-  record.signed_steps = signed_steps_;
-  record.direction = direction_;
-  record.energy_reference = energy_watch_.reference;
-  record.energy_scale = energy_watch_.scale;
-  export_particles(state_, forces_, scene_, record);
-  record.conveyor = atmosphere_.walls.calibration();
-  atmosphere_.reversible_damping.export_buffers(record);
-  return record;
-}
-
-template <int Dim, class Number>
-void Simulation<Dim, Number>::import_state(const StateRecord& record) {
-  import_particles(state_, info_.lattice, record);
-  import_calibration(record);
-  atmosphere_.reversible_damping.import_buffers(record);
-  steps_ = record.steps;
-  signed_steps_ = record.signed_steps;
-  direction_ = record.direction;
-  compute_forces();
-  if (std::isfinite(record.energy_reference) && record.energy_scale > 0) {
-    energy_watch_.resume(record.energy_reference, record.energy_scale, steps_);
-  } else {
-    energy_watch_.start(energy(), energy_floor_, steps_);
-  }
-}
-
 } // namespace revsph
+
+// The constructor (setup of one run), relaxation, export and import.
+#include "revsph/simulation_setup.hpp"
