@@ -58,7 +58,7 @@ target_include_directories(revsph_core PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(revsph_core PUBLIC Eigen3::Eigen Boost::boost tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX
                       ${HDF5_C_LIBRARIES} ZLIB::ZLIB)
 
-add_executable(revsph src/cli/main.cpp src/cli/commands.cpp src/cli/session.cpp src/cli/progress.cpp)
+add_executable(revsph src/cli/main.cpp src/cli/commands.cpp src/cli/run_context.cpp src/cli/progress.cpp)
 target_link_libraries(revsph PRIVATE revsph_core CLI11::CLI11)
 
 include(CTest)

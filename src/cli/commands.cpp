@@ -5,7 +5,7 @@
 #include "revsph/footprint.hpp"
 #include "revsph/io/snapshot.hpp"
 #include "revsph/json.hpp"
-#include "session.hpp"
+#include "run_context.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -29,15 +29,15 @@ std::string join(const std::vector<std::string>& values) {
   return out;
 }
 
-void describe(const Session& session) {
-  const Scene& scene = session.scene;
-  const EngineInfo& info = session.engine->info();
+void describe(const RunContext& context) {
+  const Scene& scene = context.scene;
+  const EngineInfo& info = context.engine->info();
   std::printf("case %s (%s), %dD, %lld fluid + %lld wall particles, %d threads\n", scene.name.c_str(),
               scene.source_path.c_str(), scene.dimension, static_cast<long long>(info.fluid_particles),
-              static_cast<long long>(info.wall_particles), session.threads);
+              static_cast<long long>(info.wall_particles), context.threads);
   std::printf("lattice %s: dq = 2^%d m, dp = 2^%d kg m/s; dt = %.6g s\n", width_name(info.lattice.width).c_str(),
               info.lattice.quanta.position_exponent, info.lattice.quanta.momentum_exponent, info.dt);
-  if (session.restarted) std::printf("continuing from step %lld, t = %.6g s\n", session.engine->steps_done(), session.engine->time());
+  if (context.restarted) std::printf("continuing from step %lld, t = %.6g s\n", context.engine->steps_done(), context.engine->time());
   for (const auto& note : info.setup_steps) std::printf("setup before t = 0: %s\n", note.c_str());
 }
 
@@ -48,26 +48,26 @@ long long peak_rss_bytes() {
   return static_cast<long long>(usage.ru_maxrss) * 1024;
 }
 
-void add_common_json(JsonObject& json, const Session& session) {
-  const EngineInfo& info = session.engine->info();
-  json.add("case", session.scene.name)
-      .add("scene_file", session.scene.source_path)
+void add_common_json(JsonObject& json, const RunContext& context) {
+  const EngineInfo& info = context.engine->info();
+  json.add("case", context.scene.name)
+      .add("scene_file", context.scene.source_path)
       .add("particles", static_cast<long long>(info.fluid_particles + info.wall_particles))
       .add("fluid_particles", static_cast<long long>(info.fluid_particles))
       .add("wall_particles", static_cast<long long>(info.wall_particles))
-      .add("threads", static_cast<long long>(session.threads))
+      .add("threads", static_cast<long long>(context.threads))
       .add("lattice", width_name(info.lattice.width))
       .add("lattice_bits", static_cast<long long>(info.lattice.bits_available))
       .add("dt", info.dt)
-      .add("integrator", integrator_name(session.scene.integrator))
-      .add("kernel", kernel_name(session.scene.kernel))
-      .add("support_factor", session.scene.support_factor)
-      .add("density_method", density_method_name(session.scene.density_method))
-      .add("energy_tolerance", session.scene.energy_tolerance)
-      .add("energy_check_every", session.scene.energy_check_every)
+      .add("integrator", integrator_name(context.scene.integrator))
+      .add("kernel", kernel_name(context.scene.kernel))
+      .add("support_factor", context.scene.support_factor)
+      .add("density_method", density_method_name(context.scene.density_method))
+      .add("energy_tolerance", context.scene.energy_tolerance)
+      .add("energy_check_every", context.scene.energy_check_every)
       .add("peak_rss_bytes", peak_rss_bytes())
       .add("reversible", info.irreversible_terms.empty());
-  const DissipationReport dissipation = session.engine->dissipation();
+  const DissipationReport dissipation = context.engine->dissipation();
   if (dissipation.buffered) {
     json.add("buffer_bits_total", static_cast<long long>(dissipation.buffer_bits_total))
         .add("buffer_bits_max_particle", static_cast<long long>(dissipation.buffer_bits_max_particle))
@@ -113,10 +113,10 @@ std::array<std::vector<double>, 3> positions_of(const StateRecord& state, double
 // steps, a snapshot every `snapshot_every` (the leg's last state is left
 // to the caller, which names it). Returns false when a stop signal ended it
 // early (after a complete step).
-bool drive(Session& session, long long steps, const std::string& label, long long snapshot_every, long long sample_every,
+bool drive(RunContext& context, long long steps, const std::string& label, long long snapshot_every, long long sample_every,
            ReversalCheck* reversal, Timing& timing) {
-  Engine& engine = *session.engine;
-  RunOutput& output = *session.output;
+  Engine& engine = *context.engine;
+  RunOutput& output = *context.output;
   const double dq = std::ldexp(1.0, engine.info().lattice.quanta.position_exponent);
   Progress progress(label, steps, engine);
   long long done = 0;
@@ -160,12 +160,12 @@ bool drive(Session& session, long long steps, const std::string& label, long lon
 
 // Writes the checkpoint after a stop signal and prints how to resume (a
 // roundtrip cannot be resumed: it compares with its start, held in memory).
-int interrupted(Session& session, long long remaining, const std::string& what, bool roundtrip = false) {
-  std::string checkpoint = session.output->snapshot(*session.engine, "checkpoint");
-  session.output->finish(*session.engine);
+int interrupted(RunContext& context, long long remaining, const std::string& what, bool roundtrip = false) {
+  std::string checkpoint = context.output->snapshot(*context.engine, "checkpoint");
+  context.output->finish(*context.engine);
   const int signal = stop_signal();
   std::fprintf(stderr, "revsph: interrupted by %s at step %lld (t = %.6g s)%s\n", signal == SIGTERM ? "SIGTERM" : "SIGINT",
-               session.engine->steps_done(), session.engine->time(), what.c_str());
+               context.engine->steps_done(), context.engine->time(), what.c_str());
   if (!checkpoint.empty() && roundtrip) {
     std::fprintf(stderr,
                  "revsph: checkpoint %s; a roundtrip cannot be resumed (it compares the end with its start state, "
@@ -173,7 +173,7 @@ int interrupted(Session& session, long long remaining, const std::string& what, 
                  checkpoint.c_str());
   } else if (!checkpoint.empty()) {
     std::fprintf(stderr, "revsph: checkpoint %s; resume with: %s\n", checkpoint.c_str(),
-                 resume_command(checkpoint, remaining, session.output->directory()).c_str());
+                 resume_command(checkpoint, remaining, context.output->directory()).c_str());
   } else {
     std::fprintf(stderr, "revsph: no checkpoint written (output is off)\n");
   }
@@ -182,11 +182,11 @@ int interrupted(Session& session, long long remaining, const std::string& what, 
 
 // The one-line report (and, with --json, the summary a sweep reads) of a
 // run stopped by a RunFailure.
-int failed(Session& session, const RunFailure& failure, bool json_output) {
+int failed(RunContext& context, const RunFailure& failure, bool json_output) {
   std::string path;
   try {
-    path = session.output->snapshot(*session.engine, "failed");
-    session.output->finish(*session.engine);
+    path = context.output->snapshot(*context.engine, "failed");
+    context.output->finish(*context.engine);
   } catch (const std::exception& error) {
     std::fprintf(stderr, "revsph: could not write the last good state: %s\n", error.what());
   }
@@ -194,15 +194,15 @@ int failed(Session& session, const RunFailure& failure, bool json_output) {
                static_cast<long long>(failure.particle_id), path.empty() ? "" : "; last good state in ", path.c_str());
   if (json_output) {
     JsonObject json;
-    add_common_json(json, session);
+    add_common_json(json, context);
     json.add("failed", true)
         .add("failure_cause", failure.cause)
         .add("failure_step", failure.step)
         .add("failure_particle", static_cast<long long>(failure.particle_id))
-        .add("steps_done", session.engine->steps_done())
-        .add("time", session.engine->time())
-        .add("energy_change_max", session.engine->energy_change_max())
-        .add("max_speed_run", session.engine->max_speed_seen())
+        .add("steps_done", context.engine->steps_done())
+        .add("time", context.engine->time())
+        .add("energy_change_max", context.engine->energy_change_max())
+        .add("max_speed_run", context.engine->max_speed_seen())
         .add("last_snapshot", path);
     std::printf("%s\n", json.text().c_str());
   }
@@ -233,43 +233,43 @@ int guarded(Body&& body) {
   }
 }
 
-void print_outputs(const Session& session, const std::string& picture) {
-  if (!session.output->enabled()) return;
+void print_outputs(const RunContext& context, const std::string& picture) {
+  if (!context.output->enabled()) return;
   std::printf("output in %s/: snapshots %s_*.h5 (series %s.xmf for ParaView), time series %s_timeseries.csv\n",
-              session.output->directory().c_str(), session.scene.name.c_str(), session.scene.name.c_str(),
-              session.scene.name.c_str());
-  if (!picture.empty()) std::printf("picture: %s (coloured by %s)\n", picture.c_str(), session.scene.picture_field.c_str());
+              context.output->directory().c_str(), context.scene.name.c_str(), context.scene.name.c_str(),
+              context.scene.name.c_str());
+  if (!picture.empty()) std::printf("picture: %s (coloured by %s)\n", picture.c_str(), context.scene.picture_field.c_str());
 }
 
 } // namespace
 
 int command_run(const CommonOptions& common, const RunOptions& options) {
   return guarded([&] {
-    Session session = open_session(common, true);
-    Engine& engine = *session.engine;
-    long long steps = options.steps >= 0 ? options.steps : session.scene.steps;
+    RunContext context = open_run_context(common, true);
+    Engine& engine = *context.engine;
+    long long steps = options.steps >= 0 ? options.steps : context.scene.steps;
     if (options.until >= 0) {
       steps = std::max(0LL, static_cast<long long>(std::ceil((options.until - engine.time()) / engine.info().dt - 1e-9)));
     }
-    describe(session);
+    describe(context);
     install_stop_signals(engine);
     const auto momentum_initial = engine.total_momentum();
     const EnergyReport energy_initial = engine.energy();
-    const long long snapshot_every = snapshot_interval(session.scene, engine.info().dt, steps);
+    const long long snapshot_every = snapshot_interval(context.scene, engine.info().dt, steps);
     const long long sample_every = std::max(1LL, std::min(snapshot_every, steps / 200));
-    if (!session.restarted) session.output->snapshot(engine);
-    session.output->sample(engine);
+    if (!context.restarted) context.output->snapshot(engine);
+    context.output->sample(engine);
     Timing timing;
     try {
-      if (!drive(session, steps, "run", snapshot_every, sample_every, nullptr, timing)) {
-        return interrupted(session, steps - timing.steps, "");
+      if (!drive(context, steps, "run", snapshot_every, sample_every, nullptr, timing)) {
+        return interrupted(context, steps - timing.steps, "");
       }
       engine.check_energy(); // the steps since the last check, before the final snapshot
     } catch (const RunFailure& failure) {
-      return failed(session, failure, common.json);
+      return failed(context, failure, common.json);
     }
-    session.output->snapshot(engine);
-    const std::string picture = session.output->finish(engine);
+    context.output->snapshot(engine);
+    const std::string picture = context.output->finish(engine);
     const EnergyReport energy_final = engine.energy();
     const auto momentum_final = engine.total_momentum();
     const double rate = timing.particle_steps_per_second(engine);
@@ -279,10 +279,10 @@ int command_run(const CommonOptions& common, const RunOptions& options) {
                 engine.max_speed());
     std::printf("total momentum [%s] -> [%s] (lattice units); state hash %s\n", join(momentum_initial).c_str(),
                 join(momentum_final).c_str(), hex64(engine.state_hash()).c_str());
-    print_outputs(session, picture);
+    print_outputs(context, picture);
     if (common.json) {
       JsonObject json;
-      add_common_json(json, session);
+      add_common_json(json, context);
       json.add("steps", steps)
           .add("steps_done", engine.steps_done())
           .add("time", engine.time())
@@ -298,7 +298,7 @@ int command_run(const CommonOptions& common, const RunOptions& options) {
           .add("wall_seconds", timing.seconds)
           .add("particle_steps_per_second", rate)
           .add("fluid_particle_steps_per_second", timing.particle_steps_per_second(engine, true))
-          .add("last_snapshot", session.output->last_snapshot())
+          .add("last_snapshot", context.output->last_snapshot())
           .add("picture", picture);
       std::printf("%s\n", json.text().c_str());
     }
@@ -325,24 +325,24 @@ struct RoundtripRecord {
 // snapshot the run is reversed first: back N steps (recovering the state N
 // steps earlier), then forward again to the snapshot. Returns false when a
 // stop signal ended a leg early.
-bool roundtrip_legs(Session& session, long long steps, bool backward_first, long long snapshot_every, long long sample_every,
+bool roundtrip_legs(RunContext& context, long long steps, bool backward_first, long long snapshot_every, long long sample_every,
                     ReversalCheck& reversal, Timing& timing, RoundtripRecord& record) {
-  Engine& engine = *session.engine;
+  Engine& engine = *context.engine;
   if (backward_first) engine.flip_momenta();
-  bool complete = drive(session, steps, backward_first ? "backward" : "forward", snapshot_every, sample_every, &reversal, timing);
+  bool complete = drive(context, steps, backward_first ? "backward" : "forward", snapshot_every, sample_every, &reversal, timing);
   if (backward_first) engine.flip_momenta();
   if (!complete) return false;
   record.max_speed_turn = engine.max_speed();
   record.hash_turn = hex64(engine.state_hash());
   record.energy_turn = engine.energy();
   record.dissipation_turn = engine.dissipation();
-  if (session.output->enabled()) {
-    record.turn_snapshot = session.output->snapshot(engine, "turn");
-    record.picture = session.output->picture(session.output->last_state());
+  if (context.output->enabled()) {
+    record.turn_snapshot = context.output->snapshot(engine, "turn");
+    record.picture = context.output->picture(context.output->last_state());
   }
   reversal.recording = false;
   if (!backward_first) engine.flip_momenta();
-  complete = drive(session, steps, backward_first ? "forward" : "backward", snapshot_every, sample_every, &reversal, timing);
+  complete = drive(context, steps, backward_first ? "forward" : "backward", snapshot_every, sample_every, &reversal, timing);
   if (!backward_first) engine.flip_momenta();
   return complete;
 }
@@ -376,11 +376,11 @@ void print_comparison(const Engine& engine, const CompareReport& comparison, con
   }
 }
 
-void print_roundtrip_json(Session& session, long long steps, bool backward_first, const RoundtripRecord& record,
+void print_roundtrip_json(RunContext& context, long long steps, bool backward_first, const RoundtripRecord& record,
                           const Timing& timing, const CompareReport& comparison, const std::string& end_snapshot) {
-  Engine& engine = *session.engine;
+  Engine& engine = *context.engine;
   JsonObject json;
-  add_common_json(json, session);
+  add_common_json(json, context);
   json.add("steps", steps)
       .add("backward_first", backward_first)
       .add("state_hash", hex64(engine.state_hash()))
@@ -414,38 +414,38 @@ void print_roundtrip_json(Session& session, long long steps, bool backward_first
 
 int command_roundtrip(const CommonOptions& common, const RunOptions& options) {
   return guarded([&] {
-    Session session = open_session(common, true);
-    Engine& engine = *session.engine;
-    const long long steps = options.steps >= 0 ? options.steps : session.scene.steps;
-    const bool backward_first = session.restarted;
-    describe(session);
+    RunContext context = open_run_context(common, true);
+    Engine& engine = *context.engine;
+    const long long steps = options.steps >= 0 ? options.steps : context.scene.steps;
+    const bool backward_first = context.restarted;
+    describe(context);
     install_stop_signals(engine);
     engine.save_reference();
     RoundtripRecord record;
     record.momentum_initial = engine.total_momentum();
     record.energy_initial = engine.energy();
     record.hash_initial = hex64(engine.state_hash());
-    const long long snapshot_every = snapshot_interval(session.scene, engine.info().dt, steps);
+    const long long snapshot_every = snapshot_interval(context.scene, engine.info().dt, steps);
     const long long sample_every = std::max(1LL, std::min(snapshot_every, steps / 200));
     ReversalCheck reversal;
     reversal.enabled = engine.info().fluid_particles + engine.info().wall_particles <= 200000;
-    if (!session.restarted) session.output->snapshot(engine);
-    if (session.output->enabled() && reversal.enabled) {
+    if (!context.restarted) context.output->snapshot(engine);
+    if (context.output->enabled() && reversal.enabled) {
       const StateRecord start = engine.export_state();
       reversal.positions[start.signed_steps] =
           positions_of(start, std::ldexp(1.0, engine.info().lattice.quanta.position_exponent));
     }
-    session.output->sample(engine);
+    context.output->sample(engine);
     Timing timing;
     try {
-      if (!roundtrip_legs(session, steps, backward_first, snapshot_every, sample_every, reversal, timing, record)) {
-        return interrupted(session, 0, " during a roundtrip (the checkpoint is a plain state)", true);
+      if (!roundtrip_legs(context, steps, backward_first, snapshot_every, sample_every, reversal, timing, record)) {
+        return interrupted(context, 0, " during a roundtrip (the checkpoint is a plain state)", true);
       }
     } catch (const RunFailure& failure) {
-      return failed(session, failure, common.json);
+      return failed(context, failure, common.json);
     }
-    const std::string end_snapshot = session.output->snapshot(engine, "end");
-    session.output->finish(engine, false);
+    const std::string end_snapshot = context.output->snapshot(engine, "end");
+    context.output->finish(engine, false);
     record.energy_final = engine.energy();
     record.momentum_final = engine.total_momentum();
     const CompareReport comparison = engine.compare_to_reference();
@@ -459,17 +459,17 @@ int command_roundtrip(const CommonOptions& common, const RunOptions& options) {
                 hex64(engine.state_hash()).c_str());
     print_comparison(engine, comparison, record.dissipation_turn);
     for (const auto& term : engine.info().irreversible_terms) std::printf("irreversible: %s\n", term.c_str());
-    print_outputs(session, record.picture);
-    if (common.json) print_roundtrip_json(session, steps, backward_first, record, timing, comparison, end_snapshot);
+    print_outputs(context, record.picture);
+    if (common.json) print_roundtrip_json(context, steps, backward_first, record, timing, comparison, end_snapshot);
     return comparison.exact ? 0 : exit_not_exact;
   });
 }
 
 int command_info(const CommonOptions& common) {
   return guarded([&] {
-    Session session = open_session(common, false);
-    const Scene& scene = session.scene;
-    const EngineInfo& info = session.engine->info();
+    RunContext context = open_run_context(common, false);
+    const Scene& scene = context.scene;
+    const EngineInfo& info = context.engine->info();
     std::printf("case %s (%s)\n", scene.name.c_str(), scene.source_path.c_str());
     if (!scene.description.empty()) std::printf("  %s\n", scene.description.c_str());
     std::printf("dimension %d; particles %lld fluid + %lld wall; spacing %.6g m; support %.6g m (%.3g spacings, %s)\n",
@@ -516,7 +516,7 @@ int command_info(const CommonOptions& common) {
     }
     if (common.json) {
       JsonObject json;
-      add_common_json(json, session);
+      add_common_json(json, context);
       json.add("dimension", static_cast<long long>(scene.dimension))
           .add("position_quantum_exponent", static_cast<long long>(info.lattice.quanta.position_exponent))
           .add("momentum_quantum_exponent", static_cast<long long>(info.lattice.quanta.momentum_exponent))

@@ -12,7 +12,7 @@
 
 namespace revsph::cli {
 
-struct Session {
+struct RunContext {
   Scene scene;
   std::unique_ptr<Engine> engine;
   std::unique_ptr<RunOutput> output;
@@ -22,7 +22,7 @@ struct Session {
 
 // Throws InputError for bad input (nothing is written before the scene and
 // the restart file have been read and checked).
-Session open_session(const CommonOptions& common, bool with_output);
+RunContext open_run_context(const CommonOptions& common, bool with_output);
 
 // SIGINT and SIGTERM ask the engine to stop after the current step.
 void install_stop_signals(Engine& engine);

@@ -1,4 +1,4 @@
-#include "session.hpp"
+#include "run_context.hpp"
 
 #include "revsph/footprint.hpp"
 #include "revsph/io/snapshot.hpp"
@@ -31,13 +31,13 @@ std::vector<std::string> lines_of(const std::string& text) {
 
 } // namespace
 
-Session open_session(const CommonOptions& common, bool with_output) {
-  Session session;
+RunContext open_run_context(const CommonOptions& common, bool with_output) {
+  RunContext context;
   if (common.threads > 0) {
     check_thread_stacks(common.threads);
     omp_set_num_threads(common.threads);
   }
-  session.threads = omp_get_max_threads();
+  context.threads = omp_get_max_threads();
   Snapshot snapshot;
   if (!common.restart.empty()) {
     if (!common.case_path.empty()) throw InputError(common.restart + ": give either a scene file or --restart, not both");
@@ -49,33 +49,33 @@ Session open_session(const CommonOptions& common, bool with_output) {
     // The snapshot's own scene, its overrides, then any new ones.
     std::vector<std::string> overrides = lines_of(snapshot.metadata.scene_overrides);
     overrides.insert(overrides.end(), common.overrides.begin(), common.overrides.end());
-    session.scene = parse_scene_text(snapshot.metadata.scene_toml, snapshot.metadata.scene_source, overrides);
-    session.restarted = true;
+    context.scene = parse_scene_text(snapshot.metadata.scene_toml, snapshot.metadata.scene_source, overrides);
+    context.restarted = true;
   } else if (common.case_path.empty()) {
-    session.scene = parse_scene_text(default_scene_text(), "<embedded dam_break_coarse>", common.overrides);
+    context.scene = parse_scene_text(default_scene_text(), "<embedded dam_break_coarse>", common.overrides);
   } else {
-    session.scene = parse_scene_file(common.case_path, common.overrides);
+    context.scene = parse_scene_file(common.case_path, common.overrides);
   }
   // Nothing of the scene's size is allocated before its estimate fits.
-  check_footprint(session.scene);
-  session.engine = make_engine(session.scene, session.restarted ? EngineStart::restart : EngineStart::fresh);
-  if (session.restarted) {
+  check_footprint(context.scene);
+  context.engine = make_engine(context.scene, context.restarted ? EngineStart::restart : EngineStart::fresh);
+  if (context.restarted) {
     try {
-      session.engine->import_state(snapshot.state);
+      context.engine->import_state(snapshot.state);
     } catch (const InputError& error) {
       throw InputError(common.restart + ": " + error.what());
     }
   }
   std::string directory;
-  if (with_output && !common.no_output && session.scene.output_enabled) {
+  if (with_output && !common.no_output && context.scene.output_enabled) {
     if (!common.out.empty()) directory = common.out;
-    else if (!session.scene.output_directory.empty()) directory = session.scene.output_directory;
-    else if (session.restarted) directory = std::filesystem::path(common.restart).parent_path().string();
-    else directory = "revsph-output/" + session.scene.name;
+    else if (!context.scene.output_directory.empty()) directory = context.scene.output_directory;
+    else if (context.restarted) directory = std::filesystem::path(common.restart).parent_path().string();
+    else directory = "revsph-output/" + context.scene.name;
     if (directory.empty()) directory = ".";
   }
-  session.output = std::make_unique<RunOutput>(session.scene, directory, session.restarted ? &snapshot : nullptr);
-  return session;
+  context.output = std::make_unique<RunOutput>(context.scene, directory, context.restarted ? &snapshot : nullptr);
+  return context;
 }
 
 void install_stop_signals(Engine& engine) {
