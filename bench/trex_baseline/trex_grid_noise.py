@@ -8,7 +8,10 @@ With lateral relaxation zones, two more columns: the same far-field noise
 and rms w outside the zones (from 80 km off the crest to their inner edges).
 
     PYTHONPATH=tools /usr/bin/python3 bench/trex_baseline/trex_grid_noise.py RUN_DIR [RUN_DIR ...] [--every 2]
-        [--plot PNG --at HOURS]
+        [--trend-from HOURS] [--plot PNG --at HOURS]
+
+With --trend-from, a last line per run: each column's least-squares slope
+(m/s per hour) over the snapshots from HOURS to the end.
 
 With --disorder, the lattice's disorder instead: the rms over gas
 particles of S_a - median(S), S_a = sum_b (m_b/rho_b) W(r_ab) (the SPH
@@ -116,6 +119,7 @@ def main():
     p.add_argument("--plot")
     p.add_argument("--at", type=float, default=8.0)
     p.add_argument("--disorder", action="store_true")
+    p.add_argument("--trend-from", type=float)
     args = p.parse_args()
     if args.plot:
         plot(args.runs, args.at, args.plot)
@@ -131,6 +135,7 @@ def main():
         inner_edge = zone_inner_edge(run)
         zoned = "" if inner_edge is None else ",noise_far_outside_zones,rms_w_far_outside_zones"
         print(f"t_h,noise_all,noise_far,rms_w_all,rms_w_far{zoned} (m/s)")
+        rows = []
         for path in paths[::args.every]:
             x, v, _, time = read_snapshot(path)
             noise = grid_noise(x, v[:, 1], spacing, period)
@@ -143,6 +148,16 @@ def main():
                 outside = far & (np.abs(wrap(x[:, 0] - crest, period)) < inner_edge)
                 line += f",{rms(noise, outside):.4f},{rms(v[:, 1], outside):.4f}"
             print(line)
+            rows.append([float(value) for value in line.split(",")])
+        if args.trend_from is not None:
+            print_trend(np.array(rows), args.trend_from)
+
+
+def print_trend(rows, start_hours):
+    """Least-squares slope of every column against time, from start_hours on."""
+    chosen = rows[rows[:, 0] >= start_hours]
+    slopes = [np.polyfit(chosen[:, 0], chosen[:, column], 1)[0] for column in range(1, rows.shape[1])]
+    print(f"# trend from {start_hours:g} h (m/s per hour): " + ",".join(f"{s:+.2e}" for s in slopes))
 
 
 if __name__ == "__main__":
