@@ -136,7 +136,7 @@ TEST_CASE("conveyed over the ridge, the ground's wall keeps the rest pressure of
   // A 60 km channel at dr = 1 km with the T-REX ridge. Conveyed with the
   // values it had at t = 0, a wall particle lifted by dh stood up to
   // 17 Pa/m x dh off the rest pressure of its new place
-  // (docs/mountain-waves.md); with the values of the place it differs from
+  // (docs/atmosphere.md, "Conveyed walls"); with the values of the place it differs from
   // it only by what the moving gas above does to its density.
   const double spacing = 1000.0;
   // Support 4 dr (the scene has 5): the deepest layer is then out of the
