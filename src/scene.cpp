@@ -722,8 +722,11 @@ void resolve_base(toml::table& document, const std::string& source_name, std::ve
 
 } // namespace
 
-Scene parse_scene_text(const std::string& text, const std::string& source_name,
-                       const std::vector<std::string>& overrides) {
+namespace {
+
+// The document of a scene text, its base scenes resolved; `resolved`
+// receives the text snapshots store (the text itself when there is no base).
+toml::table resolved_document(const std::string& text, const std::string& source_name, std::string& resolved) {
   if (text.size() > max_scene_bytes) throw InputError(too_long(source_name, text.size()));
   toml::table document = parse_document(text, source_name);
   if (document.empty()) {
@@ -733,7 +736,7 @@ Scene parse_scene_text(const std::string& text, const std::string& source_name,
   resolve_base(document, source_name, chain, bases);
   // A scene with bases is kept as one resolved text (what snapshots store),
   // so a restart needs none of the files.
-  std::string resolved = text;
+  resolved = text;
   if (!bases.empty()) {
     std::ostringstream out;
     out << "# " << source_name << " resolved over its base scenes:";
@@ -742,11 +745,47 @@ Scene parse_scene_text(const std::string& text, const std::string& source_name,
     resolved = out.str();
     if (resolved.size() > max_scene_bytes) throw InputError(too_long(source_name, resolved.size()));
   }
+  return document;
+}
+
+// The document without the keys that decide nothing of the trajectory:
+// names, what a run writes, how long it runs and when it gives up.
+std::string canonical_form(const toml::table& document) {
+  toml::table trajectory = document;
+  trajectory.erase("output");
+  if (toml::table* about = trajectory["scene"].as_table()) {
+    about->erase("name");
+    about->erase("description");
+    if (about->empty()) trajectory.erase("scene");
+  }
+  if (toml::table* time = trajectory["time"].as_table()) {
+    for (const char* key : {"steps", "check_stability", "energy_tolerance", "energy_check_every"}) time->erase(key);
+  }
+  std::ostringstream out;
+  out << toml::toml_formatter(trajectory);
+  return out.str();
+}
+
+} // namespace
+
+std::string canonical_scene_text(const std::string& text, const std::string& source_name,
+                                 const std::vector<std::string>& overrides) {
+  std::string resolved;
+  toml::table document = resolved_document(text, source_name, resolved);
+  for (const auto& assignment : overrides) apply_override(document, assignment);
+  return canonical_form(document);
+}
+
+Scene parse_scene_text(const std::string& text, const std::string& source_name,
+                       const std::vector<std::string>& overrides) {
+  std::string resolved;
+  toml::table document = resolved_document(text, source_name, resolved);
   for (const auto& assignment : overrides) apply_override(document, assignment);
   Scene scene = read_scene(document, source_name);
   scene.source_path = source_name;
   scene.source_text = resolved;
   scene.overrides = overrides;
+  scene.canonical_text = canonical_form(document);
   return scene;
 }
 

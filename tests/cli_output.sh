@@ -29,6 +29,20 @@ check "roundtrip --restart: the turn equals the forward run's first snapshot" [ 
 "$revsph" diff straight/dam_break_coarse_000000000.h5 "$(field straight.json last_snapshot)" > /dev/null
 check "diff: different states exit 1" [ $? -eq 1 ]
 
+# The state hash covers the scene: equal positions and momenta under another
+# scene differ (and diff says in what); an output setting is not part of it.
+"$revsph" run "$scene" --steps 1 --out plain --json > plain.json 2>/dev/null
+"$revsph" run "$scene" --steps 1 --out viscous0 --set sph.viscosity=0.0 --json > viscous0.json 2>/dev/null
+"$revsph" run "$scene" --steps 1 --out every7 --set output.every_steps=7 --json > every7.json 2>/dev/null
+check "state hash: equal phase space under another scene value" [ "$(field plain.json phase_space_hash)" = "$(field viscous0.json phase_space_hash)" ]
+check "state hash: the scene value moves the state hash" [ "$(field plain.json state_hash)" != "$(field viscous0.json state_hash)" ]
+"$revsph" diff "$(field plain.json last_snapshot)" "$(field viscous0.json last_snapshot)" > scene_diff.txt
+check "diff: another scene, same phase space: exit 1, naming the scene" [ $? -eq 1 ] && grep -q "but not: scene" scene_diff.txt
+check "state hash: an output setting is not part of it" [ "$(field plain.json state_hash)" = "$(field every7.json state_hash)" ]
+"$revsph" diff "$(field plain.json last_snapshot)" "$(field every7.json last_snapshot)" > /dev/null
+check "diff: another output setting: identical" [ $? -eq 0 ]
+rm -rf plain viscous0 every7 plain.json viscous0.json every7.json scene_diff.txt
+
 # SIGINT, checkpoint, resume.
 "$revsph" run "$scene" --steps 2500 --out whole --json --set output.every_steps=500 > whole.json 2>/dev/null
 "$revsph" run "$scene" --steps 2500 --out cut --set output.every_steps=500 > cut.out 2> cut.err &

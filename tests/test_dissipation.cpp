@@ -234,7 +234,7 @@ TEST_CASE("the pair viscosity keeps total momentum to the bit, changes nothing a
   CHECK(viscous->dissipation().buffer_bits_total > 0);
   auto off = make_engine(case_scene("dam_break_coarse", {"sph.viscosity=0.0"}));
   off->advance(1);
-  CHECK(off->state_hash() == inviscid->state_hash());
+  CHECK(off->phase_space_hash() == inviscid->phase_space_hash()); // the scene texts differ
 }
 
 TEST_CASE("a viscous dam break roundtrips exactly at every width that holds it, the same on one and two threads") {

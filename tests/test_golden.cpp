@@ -81,12 +81,13 @@ std::string hex_hash(std::uint64_t hash) {
   return text;
 }
 
-// One line of the golden file: name width position_exponent momentum_exponent dt state_hash.
+// One line of the golden file: name width position_exponent momentum_exponent dt phase_space_hash state_hash.
 std::string golden_line(const std::string& name, Engine& engine) {
   const EngineInfo& info = engine.info();
   std::ostringstream line;
   line << name << ' ' << width_name(info.lattice.width) << ' ' << info.lattice.quanta.position_exponent << ' '
-       << info.lattice.quanta.momentum_exponent << ' ' << hex_double(info.dt) << ' ' << hex_hash(engine.state_hash());
+       << info.lattice.quanta.momentum_exponent << ' ' << hex_double(info.dt) << ' ' << hex_hash(engine.phase_space_hash())
+       << ' ' << hex_hash(engine.state_hash());
   return line.str();
 }
 
@@ -122,7 +123,7 @@ TEST_CASE("short runs of every kind of scene give their recorded state hashes, w
   const auto golden = read_golden();
   std::ostringstream regenerated;
   regenerated << "# Golden state hashes of short runs (tests/test_golden.cpp), one a line:\n"
-              << "# name width position_exponent momentum_exponent dt(hex) state_hash(FNV-1a, hex)\n"
+              << "# name width position_exponent momentum_exponent dt(hex) phase_space_hash state_hash (FNV-1a, hex)\n"
               << "# Regenerate only on purpose, with the old and new values in the commit message:\n"
               << "#   REVSPH_GOLDEN_WRITE=tests/golden_hashes.txt build/tests/revsph_tests --test-suite=golden\n";
   for (const GoldenRun& run : golden_runs()) {

@@ -61,10 +61,10 @@ TEST_CASE("the continuity density: the summation density's rate, so it tracks it
   auto summation = make_engine(case_scene("dam_break_coarse"));
   auto continuity = make_engine(case_scene("dam_break_coarse", {"sph.density=continuity"}));
   // Same start: the continuity density starts from the summation density.
-  CHECK(summation->state_hash() == continuity->state_hash());
+  CHECK(summation->phase_space_hash() == continuity->phase_space_hash());
   summation->advance(400);
   continuity->advance(400);
-  CHECK(summation->state_hash() != continuity->state_hash());
+  CHECK(summation->phase_space_hash() != continuity->phase_space_hash());
   const StateRecord a = summation->export_state();
   const StateRecord b = continuity->export_state();
   double largest_density = 0, largest_position = 0;

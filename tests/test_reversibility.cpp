@@ -52,7 +52,7 @@ TEST_CASE("the automatic width of the random gas is int32, and native and checke
   auto checked = make_engine(random_gas(2, {"lattice.width=checked128"}));
   native->advance(20);
   checked->advance(20);
-  CHECK(native->state_hash() == checked->state_hash());
+  CHECK(native->phase_space_hash() == checked->phase_space_hash()); // the scenes differ in width
 }
 
 TEST_CASE("dam_break_coarse: 3000 steps each way, the surge hitting the far wall, come back exactly") {

@@ -28,6 +28,7 @@ SnapshotMetadata metadata_of(const Scene& scene, Engine& engine) {
   meta.scene_toml = scene.source_text;
   for (const auto& line : scene.overrides) meta.scene_overrides += line + "\n";
   meta.state_hash = hex64(engine.state_hash());
+  meta.phase_space_hash = hex64(engine.phase_space_hash());
   meta.time = engine.time();
   meta.dt = engine.info().dt;
   return meta;
@@ -60,7 +61,7 @@ TEST_CASE("a snapshot holds the exact state for every width, and its hash is the
     write_snapshot(path, engine->export_state(), metadata_of(scene, *engine));
     Snapshot snapshot = read_snapshot(path);
     CHECK(snapshot.metadata.state_hash == hex64(engine->state_hash()));
-    CHECK(hex64(hash_state(snapshot.state)) == hex64(engine->state_hash()));
+    CHECK(hex64(phase_space_hash(snapshot.state)) == hex64(engine->phase_space_hash()));
     CHECK(snapshot.state.steps == 5);
     auto restored = engine_from(snapshot);
     CHECK(restored->state_hash() == engine->state_hash());
@@ -174,7 +175,7 @@ TEST_CASE("truncated, corrupted or foreign files are refused with a clear error"
     try {
       Snapshot s = read_snapshot(path);
       // Some bytes are padding or viewing fields; the integer state must then be intact.
-      CHECK(hex64(hash_state(s.state)) == hex64(engine->state_hash()));
+      CHECK(hex64(phase_space_hash(s.state)) == hex64(engine->phase_space_hash()));
     } catch (const InputError&) {
       ++refused_count;
     }
@@ -209,6 +210,49 @@ TEST_CASE("the scene text is a dataset, so a scene over 64 KiB is snapshotted an
   }
 }
 
+TEST_CASE("the state hash covers the particle constants and the scene; a snapshot with altered masses is refused") {
+  // Same positions and momenta, another gravity: the phase-space hash is
+  // equal at the start, the state hash is not; an output setting changes neither.
+  auto plain = make_engine(random_gas(2));
+  auto heavier = make_engine(random_gas(2, {"gravity.acceleration=[0.0,-1.0]"}));
+  auto quiet = make_engine(random_gas(2, {"output.every_steps=7"}));
+  CHECK(plain->phase_space_hash() == heavier->phase_space_hash());
+  CHECK(plain->state_hash() != heavier->state_hash());
+  CHECK(plain->state_hash() == quiet->state_hash());
+
+  const std::string folder = temporary_folder("altered");
+  Scene scene = random_gas(2);
+  auto engine = make_engine(scene);
+  engine->advance(3);
+  const StateRecord record = engine->export_state();
+  const std::string path = folder + "/state.h5";
+  write_snapshot(path, record, metadata_of(scene, *engine));
+  CHECK(read_snapshot(path).metadata.state_hash == hex64(engine->state_hash())); // control: the file as written reads
+
+  StateRecord altered = record;
+  altered.mass[5] *= 1.5;
+  CHECK(phase_space_hash(altered) == phase_space_hash(record));
+  const auto parts = other_differing_parts(record, altered);
+  REQUIRE(parts.size() == 1);
+  CHECK(parts[0] == "particle masses");
+  {
+    hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    REQUIRE(file >= 0);
+    hid_t mass = H5Dopen2(file, "particles/mass", H5P_DEFAULT);
+    REQUIRE(mass >= 0);
+    REQUIRE(H5Dwrite(mass, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, altered.mass.data()) >= 0);
+    H5Dclose(mass);
+    H5Fclose(file);
+  }
+  try {
+    read_snapshot(path);
+    FAIL("a snapshot with altered masses was read");
+  } catch (const InputError& error) {
+    CHECK(std::string(error.what()).find("(altered or corrupted file)") != std::string::npos);
+  }
+  std::filesystem::remove_all(folder);
+}
+
 TEST_CASE("a version 1 snapshot, the scene text in an attribute, is read too") {
   const std::string folder = temporary_folder("version1");
   Scene scene = random_gas(2);
@@ -232,6 +276,14 @@ TEST_CASE("a version 1 snapshot, the scene text in an attribute, is read too") {
     hid_t version_attribute = H5Aopen(file, "format_version", H5P_DEFAULT);
     REQUIRE(H5Awrite(version_attribute, H5T_NATIVE_LLONG, &version) >= 0);
     H5Aclose(version_attribute);
+    // Before version 3 the recorded state_hash was the phase-space hash.
+    const std::string phase_space = hex64(engine->phase_space_hash());
+    hid_t hash_attribute = H5Aopen(file, "state_hash", H5P_DEFAULT);
+    hid_t hash_type = H5Aget_type(hash_attribute);
+    REQUIRE(H5Tget_size(hash_type) == phase_space.size());
+    REQUIRE(H5Awrite(hash_attribute, hash_type, phase_space.data()) >= 0);
+    H5Tclose(hash_type);
+    H5Aclose(hash_attribute);
     H5Sclose(space);
     H5Tclose(type);
     H5Fclose(file);
@@ -263,9 +315,9 @@ TEST_CASE("a double_double snapshot is read back, checked against the hash of th
   const Snapshot snapshot = read_snapshot(path);
   CHECK(snapshot.state.width == Width::double_double);
   CHECK(snapshot.metadata.state_hash == hex64(engine->state_hash()));
-  CHECK(hash_state(snapshot.state) == hash_state(state));
+  CHECK(phase_space_hash(snapshot.state) == phase_space_hash(state));
   // Control: the engine's hash is over both halves, so it differs from the stored values' hash.
-  CHECK(hash_state(snapshot.state) != engine->state_hash());
+  CHECK(phase_space_hash(snapshot.state) != engine->phase_space_hash());
 }
 
 // A small T-REX channel: conveyed walls over the ridge, their calibration
@@ -276,11 +328,13 @@ static Scene conveyor_channel(int matching_sweeps) {
                                       "initial.density_matching_sweeps=" + std::to_string(matching_sweeps)});
 }
 
+// The phase-space hash after a restart from `record` and `steps` steps
+// (scenes of other setups have other state hashes, whatever their states).
 static std::uint64_t restarted_hash(const Scene& scene, const StateRecord& record, long long steps) {
   auto engine = make_engine(scene, EngineStart::restart);
   engine->import_state(record);
   engine->advance(steps);
-  return engine->state_hash();
+  return engine->phase_space_hash();
 }
 
 TEST_CASE("the conveyor's calibration travels in the snapshot: a restart uses it, not its own setup's") {
@@ -296,17 +350,23 @@ TEST_CASE("the conveyor's calibration travels in the snapshot: a restart uses it
   write_snapshot(path, record, metadata_of(scene, *first));
   const Snapshot snapshot = read_snapshot(path);
   CHECK(snapshot.state.conveyor == record.conveyor);
-  CHECK(restarted_hash(scene, snapshot.state, 10) == straight->state_hash());
+  CHECK(restarted_hash(scene, snapshot.state, 10) == straight->phase_space_hash());
+  {
+    auto resumed = make_engine(scene, EngineStart::restart);
+    resumed->import_state(snapshot.state);
+    resumed->advance(10);
+    CHECK(resumed->state_hash() == straight->state_hash()); // the calibration is part of it
+  }
 
   // A setup that calibrates differently (other density matching): with the
   // stored table the restart continues the run exactly; a state without one
   // (as older snapshots are) falls back on the setup's own, which differs.
   const Scene other_setup = conveyor_channel(2);
-  CHECK(restarted_hash(other_setup, snapshot.state, 10) == straight->state_hash());
+  CHECK(restarted_hash(other_setup, snapshot.state, 10) == straight->phase_space_hash());
   StateRecord without_table = snapshot.state;
   without_table.conveyor = ConveyorTable{};
-  CHECK(restarted_hash(scene, without_table, 10) == straight->state_hash());
-  CHECK(restarted_hash(other_setup, without_table, 10) != straight->state_hash());
+  CHECK(restarted_hash(scene, without_table, 10) == straight->phase_space_hash());
+  CHECK(restarted_hash(other_setup, without_table, 10) != straight->phase_space_hash());
 
   // A table that cannot serve the scene is refused.
   StateRecord broken = snapshot.state;

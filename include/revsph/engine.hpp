@@ -82,8 +82,9 @@ struct StateRecord {
   // Derived, for viewing: positions (m), velocities (m/s), density, pressure.
   std::array<std::vector<double>, 3> x;
   std::array<std::vector<double>, 3> v;
-  std::vector<double> density;  // kg/m^3
+  std::vector<double> density;  // kg/m^3 (state, not derived, when density_is_state)
   std::vector<double> pressure; // Pa
+  bool density_is_state = false; // the continuity density: a count of density quanta per particle
   // The reversible sponge's information buffers by id, x then z (empty
   // without one): state, exactly like positions and momenta.
   std::vector<InformationBuffer> sponge_buffer_x, sponge_buffer_z;
@@ -111,8 +112,11 @@ public:
   virtual void advance(long long steps, const ProgressCallback& progress = {}) = 0;
   // Negates every momentum; runs the energy check first (and may throw).
   virtual void flip_momenta() = 0;
+  // Everything the trajectory depends on (state_views.hpp: state_hash_of).
   // Non-const: the id order is built in a buffer of the state (lattice_state.hpp).
   virtual std::uint64_t state_hash() = 0;
+  // q, p and the dissipation buffers only (state_views.hpp: phase_space_hash_of).
+  virtual std::uint64_t phase_space_hash() = 0;
   virtual std::vector<std::string> total_momentum() const = 0; // per axis, exact
   virtual EnergyReport energy() = 0;
   virtual double max_speed() const = 0; // m/s, fluid particles

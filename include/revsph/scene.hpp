@@ -45,6 +45,13 @@ struct Scene {
   std::string source_path; // file the scene came from, or "<embedded>"
   std::string source_text; // the TOML text as read, before --set overrides
   std::vector<std::string> overrides; // the --set arguments applied
+  // The scene as read, base scenes and overrides applied, in one canonical
+  // TOML form (keys sorted, comments and layout dropped, numbers in their
+  // shortest exact form), without the keys that decide nothing of the
+  // trajectory ([output], [scene] name and description, time.steps,
+  // check_stability, energy_tolerance, energy_check_every): what the state
+  // hash covers of the scene.
+  std::string canonical_text;
 
   int dimension = 2;
 
@@ -175,6 +182,11 @@ constexpr std::size_t max_scene_bytes = 16 * 1024 * 1024;
 Scene parse_scene_file(const std::string& path, const std::vector<std::string>& overrides);
 Scene parse_scene_text(const std::string& text, const std::string& source_name,
                        const std::vector<std::string>& overrides);
+
+// The canonical text (Scene::canonical_text) of a scene text with its
+// overrides, without validating the scene.
+std::string canonical_scene_text(const std::string& text, const std::string& source_name,
+                                 const std::vector<std::string>& overrides);
 
 // The scene compiled into the binary (cases/dam_break_coarse.toml).
 const char* default_scene_text();

@@ -39,7 +39,10 @@ public:
   void advance(long long steps, const ProgressCallback& progress) override;
   void flip_momenta() override;
   // Positions and momenta, then the dissipation buffers (when the scene has them).
-  std::uint64_t state_hash() override { return hash_of(live_view()); }
+  std::uint64_t state_hash() override {
+    return state_hash_of(export_state(), phase_space_hash(), dt_, scene_.canonical_text);
+  }
+  std::uint64_t phase_space_hash() override { return phase_space_hash_of(live_view()); }
   std::vector<std::string> total_momentum() const override { return total_momentum_of(state_); }
   EnergyReport energy() override {
     ensure_forces();

@@ -1,13 +1,14 @@
-// The state hash: FNV-1a 64 over (q, p) per axis of every particle in id
-// order. Lattice integers enter as 128-bit two's complement, so equal
-// states hash equal whatever the width; the float reference's doubles enter
-// as their 8 bytes.
+// FNV-1a 64, the hash of states (state_views.hpp). Lattice integers enter
+// as 128-bit two's complement, so equal states hash equal whatever the
+// width; doubles enter as their 8 bytes, integers as 8 little-endian bytes
+// whatever the host, text as its length and bytes.
 #pragma once
 
 #include "revsph/lattice.hpp"
 
 #include <cstdint>
 #include <cstring>
+#include <string_view>
 
 namespace revsph {
 
@@ -19,15 +20,24 @@ public:
     mix(value.high);
     mix(value.low);
   }
+  void mix_integer(std::int64_t value) {
+    const auto bits = static_cast<std::uint64_t>(value);
+    for (int shift = 0; shift < 64; shift += 8) byte(static_cast<unsigned char>(bits >> shift));
+  }
+  void mix_text(std::string_view text) {
+    mix_integer(static_cast<std::int64_t>(text.size()));
+    bytes(text.data(), text.size());
+  }
   std::uint64_t value() const { return hash_; }
 
 private:
+  void byte(unsigned char value) {
+    hash_ ^= value;
+    hash_ *= 1099511628211ull;
+  }
   void bytes(const void* data, std::size_t count) {
-    const auto* byte = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < count; ++i) {
-      hash_ ^= byte[i];
-      hash_ *= 1099511628211ull;
-    }
+    const auto* first = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < count; ++i) byte(first[i]);
   }
   std::uint64_t hash_ = 1469598103934665603ull;
 };

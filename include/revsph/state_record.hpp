@@ -29,6 +29,7 @@ void export_particles(LatticeState<Dim, Number>& state, const Forces<Dim, Number
   record.constant.resize(count);
   record.density.resize(count);
   record.pressure.resize(count);
+  record.density_is_state = state.continuity;
   for (int axis = 0; axis < Dim; ++axis) {
     record.x[axis].resize(count);
     record.v[axis].resize(count);

@@ -1,10 +1,17 @@
-// The one state hash and the one state comparison, over id-ordered views of
+// The state hashes and the one state comparison, over id-ordered views of
 // a state. A view has size(), dimension(), position(axis, id),
 // momentum(axis, id) (a lattice number or a float) and buffers_x(),
 // buffers_z() (the dissipation buffers by id; empty when the state has
 // none). The engine's live state, the roundtrip's saved start and a
 // snapshot's record are all seen through views, so `run`, `roundtrip`,
 // `diff` and the snapshot check hash and compare the same way.
+//
+// Two hashes: the phase-space hash covers what a step changes (q, p and the
+// dissipation buffers); the state hash covers everything the future
+// trajectory depends on: the phase-space hash, every per-particle constant,
+// the continuity density, the lattice and its quanta, dt, time (signed
+// steps) and direction, the conveyed walls' calibration and the scene in
+// canonical form. Two states with equal state hashes run on identically.
 #pragma once
 
 #include "revsph/engine.hpp"
@@ -14,6 +21,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <string_view>
 #include <type_traits>
 #include <vector>
 
@@ -39,7 +47,7 @@ inline const InformationBuffer& buffer_at(const std::vector<InformationBuffer>& 
 // FNV-1a 64 (state_hash.hpp) over (q, p) per axis of every particle in id
 // order, then every dissipation buffer in id order, x then z per particle.
 template <class View>
-std::uint64_t hash_of(const View& view) {
+std::uint64_t phase_space_hash_of(const View& view) {
   StateHash hash;
   for (std::size_t id = 0; id < view.size(); ++id) {
     for (int axis = 0; axis < view.dimension(); ++axis) {
@@ -110,6 +118,26 @@ CompareReport compare_states(const A& a, const B& b, Separation&& separation, do
   return report;
 }
 
+// What two records of the same particles differ in besides q, p and the
+// buffers (compare_states): the names of the parts of the state hash.
+inline std::vector<std::string> other_differing_parts(const StateRecord& a, const StateRecord& b) {
+  std::vector<std::string> parts;
+  if (a.kind != b.kind) parts.push_back("particle kinds");
+  if (a.mass != b.mass) parts.push_back("particle masses");
+  if (a.constant != b.constant) parts.push_back("particle EOS constants (reference density or entropy)");
+  if (a.density_is_state != b.density_is_state || (a.density_is_state && a.density != b.density)) {
+    parts.push_back("continuity density");
+  }
+  if (a.width != b.width || a.quanta.position_exponent != b.quanta.position_exponent ||
+      a.quanta.momentum_exponent != b.quanta.momentum_exponent) {
+    parts.push_back("lattice width or quanta");
+  }
+  if (a.signed_steps != b.signed_steps) parts.push_back("time (signed steps)");
+  if (a.direction != b.direction) parts.push_back("direction");
+  if (!(a.conveyor == b.conveyor)) parts.push_back("conveyed walls' calibration");
+  return parts;
+}
+
 // A StateRecord (engine.hpp) as a view: its 128-bit integers (Value int128)
 // or its doubles (Value double, the float references).
 template <class Value>
@@ -137,10 +165,49 @@ decltype(auto) with_record_view(const StateRecord& record, Visit&& visit) {
   return visit(RecordView<int128>{record});
 }
 
-// The hash of a record: the engine's state hash for every width but
+// The phase-space hash of a record: the engine's for every width but
 // double_double, whose record holds each value rounded to double.
-inline std::uint64_t hash_state(const StateRecord& record) {
-  return with_record_view(record, [](const auto& view) { return hash_of(view); });
+inline std::uint64_t phase_space_hash(const StateRecord& record) {
+  return with_record_view(record, [](const auto& view) { return phase_space_hash_of(view); });
+}
+
+// The state hash: `phase_space` (the record's phase-space hash, or the live
+// engine's for double_double), then what does not change in a step and yet
+// decides the steps to come. Left out: the count of steps done in either
+// direction, the damped particle-steps and the energy check's reference,
+// which record the run's history and decide nothing of its trajectory.
+inline std::uint64_t state_hash_of(const StateRecord& record, std::uint64_t phase_space, double dt,
+                                   std::string_view canonical_scene) {
+  StateHash hash;
+  hash.mix_text("revsph state hash 1");
+  hash.mix_integer(static_cast<std::int64_t>(phase_space));
+  hash.mix_integer(record.dimension);
+  hash.mix_text(width_name(record.width));
+  hash.mix_integer(record.quanta.position_exponent);
+  hash.mix_integer(record.quanta.momentum_exponent);
+  hash.mix(dt);
+  hash.mix_integer(record.signed_steps);
+  hash.mix_integer(record.direction);
+  hash.mix_integer(static_cast<std::int64_t>(record.size()));
+  for (std::size_t id = 0; id < record.size(); ++id) {
+    hash.mix_integer(record.id[id]);
+    hash.mix_integer(record.kind[id]);
+    hash.mix(record.mass[id]);
+    hash.mix(record.constant[id]);
+  }
+  hash.mix_integer(record.density_is_state);
+  if (record.density_is_state) {
+    for (double density : record.density) hash.mix(density);
+  }
+  const ConveyorTable& conveyor = record.conveyor;
+  hash.mix(conveyor.spacing);
+  hash.mix_integer(static_cast<std::int64_t>(conveyor.columns));
+  for (std::uint32_t row : conveyor.row_of) hash.mix_integer(row);
+  for (std::uint32_t column : conveyor.column_of) hash.mix_integer(column);
+  for (double mass : conveyor.mass) hash.mix(mass);
+  for (double constant : conveyor.constant) hash.mix(constant);
+  hash.mix_text(canonical_scene);
+  return hash.value();
 }
 
 } // namespace revsph

@@ -287,6 +287,7 @@ int command_run(const CommonOptions& common, const RunOptions& options) {
           .add("steps_done", engine.steps_done())
           .add("time", engine.time())
           .add("state_hash", hex64(engine.state_hash()))
+          .add("phase_space_hash", hex64(engine.phase_space_hash()))
           .add("total_momentum_initial", momentum_initial)
           .add("total_momentum_final", momentum_final)
           .add("energy_initial", energy_initial.total())
@@ -385,6 +386,7 @@ void print_roundtrip_json(RunContext& context, long long steps, bool backward_fi
       .add("backward_first", backward_first)
       .add("state_hash", hex64(engine.state_hash()))
       .add("state_hash_turn", record.hash_turn)
+      .add("phase_space_hash", hex64(engine.phase_space_hash()))
       .add("total_momentum_initial", record.momentum_initial)
       .add("total_momentum_final", record.momentum_final)
       .add("energy_initial", record.energy_initial.total())
@@ -552,32 +554,49 @@ int command_diff(const std::string& first, const std::string& second, bool json_
       return compare_states(first_view, View{b.state}, [](int, const auto& x, const auto& y) { return x - y; },
                             std::ldexp(1.0, a.state.quanta.position_exponent));
     });
+    std::vector<std::string> parts = other_differing_parts(a.state, b.state);
+    if (a.metadata.dt != b.metadata.dt) parts.push_back("dt");
+    const auto scene_of = [](const Snapshot& snapshot) {
+      return canonical_scene_text(snapshot.metadata.scene_toml, snapshot.metadata.scene_source,
+                                  override_lines(snapshot.metadata.scene_overrides));
+    };
+    if (scene_of(a) != scene_of(b)) parts.push_back("scene");
     const long long differing = comparison.state_differing;
+    const bool identical = differing == 0 && parts.empty();
     std::string largest_text = comparison.max_lattice_difference;
     if (!lattice) {
       char text[64];
       std::snprintf(text, sizeof text, "%.17g m", comparison.max_position_difference);
       largest_text = text;
     }
-    if (differing == 0 && a.state.width == Width::double_double) {
+    std::string other_parts;
+    for (const auto& part : parts) other_parts += (other_parts.empty() ? "" : ", ") + part;
+    if (identical && a.state.width == Width::double_double) {
       std::printf("identical: %zu particles, every value equal as stored (double_double snapshots keep each value rounded "
                   "to double; state hashes %s and %s are over the full values)\n",
                   a.state.size(), a.metadata.state_hash.c_str(), b.metadata.state_hash.c_str());
+    } else if (identical) {
+      std::printf("identical: %zu particles, every integer, constant and scene value equal (state hash %s)\n", a.state.size(),
+                  a.metadata.state_hash.c_str());
     } else if (differing == 0) {
-      std::printf("identical: %zu particles, every integer equal (state hash %s)\n", a.state.size(), a.metadata.state_hash.c_str());
+      std::printf("differ: every position, momentum and buffer equal, but not: %s (state hashes %s and %s)\n",
+                  other_parts.c_str(), a.metadata.state_hash.c_str(), b.metadata.state_hash.c_str());
     } else {
-      std::printf("differ: %lld of %zu particles, largest difference %s%s\n", differing, a.state.size(), largest_text.c_str(),
-                  lattice ? " (lattice units)" : "");
+      std::printf("differ: %lld of %zu particles, largest difference %s%s%s%s\n", differing, a.state.size(), largest_text.c_str(),
+                  lattice ? " (lattice units)" : "", parts.empty() ? "" : "; also differ: ", other_parts.c_str());
     }
     if (json_output) {
       JsonObject json;
-      json.add("first", first).add("second", second).add("identical", differing == 0)
+      json.add("first", first).add("second", second).add("identical", identical)
           .add("particles", static_cast<long long>(a.state.size()))
           .add("particles_differing", differing).add("max_lattice_diff", largest_text)
-          .add("state_hash_first", a.metadata.state_hash).add("state_hash_second", b.metadata.state_hash);
+          .add("other_parts_differing", parts)
+          .add("state_hash_first", a.metadata.state_hash).add("state_hash_second", b.metadata.state_hash)
+          .add("phase_space_hash_first", a.metadata.phase_space_hash)
+          .add("phase_space_hash_second", b.metadata.phase_space_hash);
       std::printf("%s\n", json.text().c_str());
     }
-    return differing == 0 ? 0 : exit_not_exact;
+    return identical ? 0 : exit_not_exact;
   });
 }
 

@@ -20,14 +20,6 @@ void on_stop_signal(int signal) {
   if (stopping_engine) stopping_engine->request_stop();
 }
 
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> lines;
-  std::stringstream stream(text);
-  for (std::string line; std::getline(stream, line);) {
-    if (!line.empty()) lines.push_back(line);
-  }
-  return lines;
-}
 
 } // namespace
 
@@ -47,7 +39,7 @@ RunContext open_run_context(const CommonOptions& common, bool with_output) {
                        "could not continue the run exactly; run from the scene's start (revsph diff reads it)");
     }
     // The snapshot's own scene, its overrides, then any new ones.
-    std::vector<std::string> overrides = lines_of(snapshot.metadata.scene_overrides);
+    std::vector<std::string> overrides = override_lines(snapshot.metadata.scene_overrides);
     overrides.insert(overrides.end(), common.overrides.begin(), common.overrides.end());
     context.scene = parse_scene_text(snapshot.metadata.scene_toml, snapshot.metadata.scene_source, overrides);
     context.restarted = true;

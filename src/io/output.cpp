@@ -82,7 +82,7 @@ RunOutput::RunOutput(const Scene& scene, std::string directory, const Snapshot* 
   }
 }
 
-SnapshotMetadata RunOutput::metadata(Engine& engine) const {
+SnapshotMetadata RunOutput::metadata(Engine& engine, const StateRecord& state) const {
   SnapshotMetadata meta;
   meta.case_name = scene_.name;
   meta.scene_source = scene_.source_path;
@@ -90,7 +90,8 @@ SnapshotMetadata RunOutput::metadata(Engine& engine) const {
   for (const auto& assignment : scene_.overrides) meta.scene_overrides += assignment + "\n";
   meta.program_version = REVSPH_VERSION;
   meta.git_commit = REVSPH_GIT_COMMIT;
-  meta.state_hash = hex64(engine.state_hash());
+  meta.phase_space_hash = hex64(engine.phase_space_hash());
+  meta.state_hash = hex64(state_hash_of(state, engine.phase_space_hash(), engine.info().dt, scene_.canonical_text));
   meta.run_id = run_id_;
   meta.time = engine.time();
   meta.dt = engine.info().dt;
@@ -105,7 +106,7 @@ std::string RunOutput::snapshot(Engine& engine, const std::string& tag) {
   const std::string file = scene_.name + name + (tag.empty() ? "" : "_" + tag) + ".h5";
   const std::string path = (std::filesystem::path(directory_) / file).string();
   last_state_ = engine.export_state();
-  write_snapshot(path, last_state_, metadata(engine));
+  write_snapshot(path, last_state_, metadata(engine, last_state_));
   series_.erase(std::remove_if(series_.begin(), series_.end(), [&](const SeriesEntry& e) { return e.file == file; }), series_.end());
   series_.push_back({file, engine.steps_done(), engine.time(), last_state_.size()});
   last_snapshot_ = path;

@@ -1,7 +1,9 @@
 #include "revsph/io/snapshot.hpp"
+#include "revsph/scene.hpp"
 
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 #include <hdf5.h>
 #include <stdexcept>
 #include <sys/stat.h>
@@ -150,10 +152,12 @@ void write_attributes(hid_t file, const StateRecord& state, const SnapshotMetada
   attribute_string(file, "program_version", metadata.program_version);
   attribute_string(file, "git_commit", metadata.git_commit);
   attribute_string(file, "state_hash", metadata.state_hash);
+  attribute_string(file, "phase_space_hash", metadata.phase_space_hash);
+  attribute_int(file, "density_is_state", state.density_is_state ? 1 : 0);
   attribute_string(file, "run_id", metadata.run_id);
   // double_double values are stored rounded to double: the engine's hash
   // (over both halves) cannot be recomputed from them, this one can.
-  if (state.width == Width::double_double) attribute_string(file, "stored_state_hash", hex64(hash_state(state)));
+  if (state.width == Width::double_double) attribute_string(file, "stored_state_hash", hex64(phase_space_hash(state)));
   attribute_int(file, "dimension", state.dimension);
   attribute_string(file, "lattice_width", width_name(state.width));
   attribute_int(file, "lattice_bits", is_floating(state.width) ? 0 : width_bits(state.width));
@@ -431,6 +435,8 @@ void read_metadata(const Reader& reader, long long version, SnapshotMetadata& me
   meta.program_version = reader.text("program_version");
   meta.git_commit = reader.text("git_commit");
   meta.state_hash = reader.text("state_hash");
+  // Before version 3 the recorded state_hash was the phase-space hash.
+  meta.phase_space_hash = version >= 3 ? reader.text("phase_space_hash") : meta.state_hash;
   if (reader.has_attribute("run_id")) meta.run_id = reader.text("run_id");
   meta.time = reader.real("time");
   meta.dt = reader.real("dt");
@@ -448,6 +454,7 @@ hsize_t read_counters(const Reader& reader, StateRecord& state) {
   state.signed_steps = reader.integer("signed_steps");
   state.direction = static_cast<int>(reader.integer("direction"));
   if (state.direction != 1 && state.direction != -1) reader.fail("direction must be 1 or -1");
+  state.density_is_state = reader.has_attribute("density_is_state") && reader.integer("density_is_state") != 0;
   // Optional: snapshots written before the energy check lack them (NaN).
   if (reader.has_attribute("energy_reference")) state.energy_reference = reader.real("energy_reference");
   if (reader.has_attribute("energy_scale")) state.energy_scale = reader.real("energy_scale");
@@ -532,10 +539,13 @@ void read_conveyor(const Reader& reader, hsize_t n, ConveyorTable& table) {
   if (!defect.empty()) reader.fail("conveyor: " + defect);
 }
 
-// The hash of the data read against the one recorded (for double_double,
-// the stored_state_hash over the values as stored).
-void verify_state_hash(const Reader& reader, const StateRecord& state, const SnapshotMetadata& meta) {
-  const std::string recomputed = hex64(hash_state(state));
+// The hashes of the data read against those recorded: the phase-space hash
+// (for double_double, the stored_state_hash over the values as stored),
+// then for version 3 on the lattice the state hash over everything read,
+// the scene's canonical form included. Older files get their state hash
+// computed here.
+void verify_hashes(const Reader& reader, long long version, const StateRecord& state, SnapshotMetadata& meta) {
+  const std::string recomputed = hex64(phase_space_hash(state));
   if (state.width == Width::double_double) {
     if (!reader.has_attribute("stored_state_hash")) {
       reader.fail("double_double snapshot without stored_state_hash: its data cannot be verified");
@@ -544,12 +554,37 @@ void verify_state_hash(const Reader& reader, const StateRecord& state, const Sna
     if (recomputed != stored) {
       reader.fail("state hash " + recomputed + " of the data read differs from the recorded " + stored + " (corrupted file)");
     }
-  } else if (recomputed != meta.state_hash) {
-    reader.fail("state hash " + recomputed + " of the data read differs from the recorded " + meta.state_hash + " (corrupted file)");
+    return;
+  }
+  if (recomputed != meta.phase_space_hash) {
+    reader.fail("phase-space hash " + recomputed + " of the data read differs from the recorded " + meta.phase_space_hash +
+                " (corrupted file)");
+  }
+  std::string scene;
+  try {
+    scene = canonical_scene_text(meta.scene_toml, meta.scene_source, override_lines(meta.scene_overrides));
+  } catch (const InputError& error) {
+    reader.fail(std::string("its scene cannot be read: ") + error.what());
+  }
+  const std::string full = hex64(state_hash_of(state, phase_space_hash(state), meta.dt, scene));
+  if (version < 3) {
+    meta.state_hash = full;
+  } else if (full != meta.state_hash) {
+    reader.fail("state hash " + full + " of the data read (particle constants, lattice, dt, scene and the rest) differs "
+                "from the recorded " + meta.state_hash + " (altered or corrupted file)");
   }
 }
 
 } // namespace
+
+std::vector<std::string> override_lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream stream(text);
+  for (std::string line; std::getline(stream, line);) {
+    if (!line.empty()) lines.push_back(line);
+  }
+  return lines;
+}
 
 Snapshot read_snapshot(const std::string& path) {
   silence_hdf5();
@@ -561,7 +596,7 @@ Snapshot read_snapshot(const std::string& path) {
   Reader reader{path, file};
   if (reader.text("format") != "revsph-snapshot") reader.fail("not a revsph snapshot (format attribute)");
   const long long version = reader.integer("format_version");
-  if (version != 1 && version != snapshot_format_version) {
+  if (version < 1 || version > snapshot_format_version) {
     reader.fail("snapshot format version " + std::to_string(version) + ", this program reads 1 to " + std::to_string(snapshot_format_version));
   }
   Snapshot snapshot;
@@ -579,7 +614,7 @@ Snapshot read_snapshot(const std::string& path) {
     state.damped_particle_steps = reader.group_integer("sponge", "damped_particle_steps");
   }
   read_conveyor(reader, n, state.conveyor);
-  verify_state_hash(reader, state, snapshot.metadata);
+  verify_hashes(reader, version, state, snapshot.metadata);
   return snapshot;
 }
 

@@ -50,7 +50,7 @@ public:
 
   const std::string& last_snapshot() const { return last_snapshot_; }
   const StateRecord& last_state() const { return last_state_; } // of the last snapshot written
-  SnapshotMetadata metadata(Engine& engine) const;
+  SnapshotMetadata metadata(Engine& engine, const StateRecord& state) const;
 
 private:
   void write_series() const;

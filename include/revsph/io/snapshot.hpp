@@ -4,15 +4,18 @@
 #pragma once
 
 #include "revsph/engine.hpp"
-#include "revsph/state_views.hpp" // hash_state, the hash a snapshot is checked by
+#include "revsph/state_views.hpp" // the hashes a snapshot is checked by
 
 #include <string>
+#include <vector>
 
 namespace revsph {
 
-// Version 2 keeps the scene text in a dataset; version 1 files (the text
-// in an attribute) are read too.
-constexpr int snapshot_format_version = 2;
+// Version 3 records the state hash over everything the trajectory depends
+// on and the phase-space hash beside it; version 2 kept the scene text in a
+// dataset and its state_hash was the phase-space hash; version 1 kept the
+// text in an attribute. All three are read.
+constexpr int snapshot_format_version = 3;
 
 struct SnapshotMetadata {
   std::string case_name;
@@ -21,7 +24,8 @@ struct SnapshotMetadata {
   std::string scene_overrides; // the --set arguments, one per line
   std::string program_version;
   std::string git_commit;
-  std::string state_hash;      // hex, as `revsph run --json` prints it
+  std::string state_hash;       // hex, as `revsph run --json` prints it: everything the trajectory depends on
+  std::string phase_space_hash; // hex: q, p and the dissipation buffers
   std::string run_id;          // the run's identity, kept by its restarts ("" when unknown)
   double time = 0;             // s
   double dt = 0;               // s
@@ -38,11 +42,16 @@ struct Snapshot {
 // std::runtime_error on an I/O error (the old file, if any, is untouched).
 void write_snapshot(const std::string& path, const StateRecord& state, const SnapshotMetadata& metadata);
 
-// Reads and checks a snapshot: format, version, shapes, and the state hash
-// recomputed from the integers read. Throws InputError "path: what".
+// Reads and checks a snapshot: format, version, shapes, the phase-space
+// hash recomputed from the integers read and (version 3, lattice widths)
+// the state hash from everything read, the scene included. Throws
+// InputError "path: what".
 Snapshot read_snapshot(const std::string& path);
 
 std::string hex64(std::uint64_t value);
+
+// The --set overrides a snapshot records, one per line, as a list.
+std::vector<std::string> override_lines(const std::string& text);
 
 // Writes `text` to `path` through a temporary file and a rename.
 void write_file_atomically(const std::string& path, const std::string& text);
