@@ -27,6 +27,10 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 file(READ ${CMAKE_SOURCE_DIR}/cases/dam_break_coarse.toml REVSPH_DEFAULT_SCENE)
 configure_file(src/default_scene.cpp.in ${CMAKE_BINARY_DIR}/generated/default_scene.cpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cases/dam_break_coarse.toml)
+# The golden hashes `revsph verify` checks a build against.
+file(READ ${CMAKE_SOURCE_DIR}/tests/golden_hashes.txt REVSPH_GOLDEN_HASHES)
+configure_file(src/verify/golden_hashes.cpp.in ${CMAKE_BINARY_DIR}/generated/golden_hashes.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/golden_hashes.txt)
 
 execute_process(COMMAND git -C ${CMAKE_SOURCE_DIR} rev-parse --short HEAD
                 OUTPUT_VARIABLE REVSPH_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
@@ -49,7 +53,9 @@ add_library(revsph_core
   src/io/snapshot.cpp
   src/io/picture.cpp
   src/io/output.cpp
-  ${CMAKE_BINARY_DIR}/generated/default_scene.cpp)
+  src/verify/verify_cases.cpp
+  ${CMAKE_BINARY_DIR}/generated/default_scene.cpp
+  ${CMAKE_BINARY_DIR}/generated/golden_hashes.cpp)
 target_include_directories(revsph_core PUBLIC include)
 target_compile_definitions(revsph_core PUBLIC
   REVSPH_VERSION="${PROJECT_VERSION}" REVSPH_GIT_COMMIT="${REVSPH_GIT_COMMIT}")
@@ -58,7 +64,8 @@ target_include_directories(revsph_core PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(revsph_core PUBLIC Eigen3::Eigen Boost::boost tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX
                       ${HDF5_C_LIBRARIES} ZLIB::ZLIB)
 
-add_executable(revsph src/cli/main.cpp src/cli/commands.cpp src/cli/run_context.cpp src/cli/progress.cpp)
+add_executable(revsph src/cli/main.cpp src/cli/commands.cpp src/cli/run_context.cpp src/cli/progress.cpp
+               src/cli/verify_command.cpp)
 target_link_libraries(revsph PRIVATE revsph_core CLI11::CLI11)
 
 include(CTest)

@@ -19,9 +19,6 @@ namespace revsph::cli {
 
 namespace {
 
-constexpr int exit_not_exact = 1;
-constexpr int exit_bad_input = 2;
-constexpr int exit_run_failed = 3;
 
 std::string join(const std::vector<std::string>& values) {
   std::string out;

@@ -8,6 +8,11 @@
 
 namespace revsph::cli {
 
+// The exit codes.
+constexpr int exit_not_exact = 1;
+constexpr int exit_bad_input = 2;
+constexpr int exit_run_failed = 3;
+
 // The ranges the command line accepts.
 constexpr int max_threads = 1024;
 constexpr long long max_steps = 1000000000000000LL; // 10^15
@@ -32,5 +37,8 @@ int command_run(const CommonOptions& common, const RunOptions& run);
 int command_roundtrip(const CommonOptions& common, const RunOptions& run);
 int command_info(const CommonOptions& common);
 int command_diff(const std::string& first, const std::string& second, bool json);
+// The canonical runs against the golden hashes compiled in; exit 0 only if
+// every one gives its recorded bits. `cases_directory` "" is the source tree's.
+int command_verify(const std::string& cases_directory, int threads, bool json);
 
 } // namespace revsph::cli

@@ -89,6 +89,14 @@ int main(int argc, char** argv) {
   diff_command->add_option("second", second, "snapshot (.h5)")->required();
   diff_command->add_flag("--json", common.json, "end the output with one JSON summary line");
 
+  std::string cases_directory;
+  CLI::App* verify_command = app.add_subcommand(
+      "verify", "run the canonical short runs and compare their bits with the golden hashes; exit 0 when all match");
+  verify_command->add_option("--cases", cases_directory, "the repository's cases/ folder (default: the source tree's)");
+  verify_command->add_option("--threads", common.threads, "OpenMP threads (results do not depend on it)")
+      ->check(whole_number(1, max_threads, "a thread count"));
+  verify_command->add_flag("--json", common.json, "end the output with one JSON summary line");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& help) {
@@ -105,5 +113,6 @@ int main(int argc, char** argv) {
   if (*run_command) return command_run(common, run);
   if (*roundtrip_command) return command_roundtrip(common, run);
   if (*diff_command) return command_diff(first, second, common.json);
+  if (*verify_command) return command_verify(cases_directory, common.threads, common.json);
   return command_info(common);
 }
