@@ -43,3 +43,17 @@ add_test(NAME linear_theory COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/l
 add_test(NAME mountain_wave_metrics COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/mountain_waves.py --self-check)
 add_test(NAME cli_bad_days COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_days.sh $<TARGET_FILE:revsph> ${CMAKE_SOURCE_DIR}/cases)
 add_test(NAME cli_dissipation COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_dissipation.sh $<TARGET_FILE:revsph> ${CMAKE_SOURCE_DIR}/cases)
+
+# The accuracy of include/revsph/portable_math.hpp against MPFR at 200 bits:
+# its own executable (it links MPFR), about 20 s on one core.
+find_library(MPFR_LIBRARY mpfr)
+find_library(GMP_LIBRARY gmp)
+find_path(MPFR_INCLUDE_DIR mpfr.h)
+if(MPFR_LIBRARY AND GMP_LIBRARY AND MPFR_INCLUDE_DIR)
+  add_executable(math_accuracy math_accuracy.cpp)
+  target_include_directories(math_accuracy PRIVATE ${CMAKE_SOURCE_DIR}/include ${MPFR_INCLUDE_DIR})
+  target_link_libraries(math_accuracy PRIVATE ${MPFR_LIBRARY} ${GMP_LIBRARY})
+  add_test(NAME math_accuracy COMMAND math_accuracy)
+else()
+  message(STATUS "MPFR or GMP not found (Debian: libmpfr-dev, libgmp-dev): math_accuracy is not built")
+endif()
