@@ -1,4 +1,5 @@
 #include "revsph/integrator.hpp"
+#include "revsph/math.hpp"
 
 #include <cmath>
 
@@ -17,7 +18,7 @@ std::vector<double> substeps(IntegratorType type) {
   switch (type) {
   case IntegratorType::leapfrog: return {1.0};
   case IntegratorType::yoshida4: {
-    const double cube_root = std::cbrt(2.0);
+    const double cube_root = math::cube_root(2.0);
     const double outer = 1.0 / (2.0 - cube_root);
     return {outer, -cube_root * outer, outer};
   }

@@ -1,4 +1,5 @@
 #include "revsph/lattice.hpp"
+#include "revsph/math.hpp"
 
 #include <algorithm>
 #include <sstream>
@@ -30,10 +31,10 @@ int width_bits(Width width) {
 
 namespace {
 // Exponent e of the largest power of two 2^e that is <= value.
-int floor_log2(double value) { return static_cast<int>(std::floor(std::log2(value))); }
+int floor_log2(double value) { return math::floor_log2(value); }
 // Bits for integers of magnitude up to value, sign included.
 int signed_bits(double magnitude_in_quanta) {
-  return 1 + std::max(1, static_cast<int>(std::ceil(std::log2(std::max(magnitude_in_quanta, 2.0)))));
+  return 1 + std::max(1, math::ceil_log2(std::max(magnitude_in_quanta, 2.0)));
 }
 } // namespace
 

@@ -1,4 +1,5 @@
 #include "revsph/scene.hpp"
+#include "revsph/math.hpp"
 #include "revsph/io/picture.hpp"
 #include "revsph/names.hpp"
 #include "revsph/scene_values.hpp"
@@ -52,15 +53,15 @@ double Scene::buoyancy_frequency() const {
   const double specific_heat = eos.gamma * gas_constant / (eos.gamma - 1.0); // cp
   return std::fabs(gravity[dimension - 1]) / std::sqrt(specific_heat * temperature);
 }
-double Scene::atmosphere_density(double z) const { return density * std::exp(-z / scale_height()); }
+double Scene::atmosphere_density(double z) const { return density * math::exponential(-z / scale_height()); }
 double Scene::atmosphere_pressure(double z) const { return atmosphere_density(z) * gas_constant * temperature; }
 double Scene::min_particle_mass() const {
-  const double volume = std::pow(spacing, dimension);
+  const double volume = math::whole_power(spacing, dimension);
   if (!isothermal_atmosphere) return density * volume;
   return atmosphere_density(box_upper()[dimension - 1]) * volume;
 }
 double Scene::max_particle_mass() const {
-  const double volume = std::pow(spacing, dimension);
+  const double volume = math::whole_power(spacing, dimension);
   if (!isothermal_atmosphere) return density * volume;
   return atmosphere_density(box_lower()[dimension - 1]) * volume;
 }

@@ -127,13 +127,13 @@ Vector3 initial_velocity(const Scene& scene, const Vector3& x, std::mt19937_64& 
   if (scene.initial_velocity == InitialVelocity::taylor_green) {
     const double kx = 2.0 * math::pi / scene.size[0];
     const double ky = 2.0 * math::pi / scene.size[1];
-    v[0] = scene.velocity_amplitude * std::sin(kx * x[0]) * std::cos(ky * x[1]);
-    v[1] = -scene.velocity_amplitude * std::cos(kx * x[0]) * std::sin(ky * x[1]);
+    v[0] = scene.velocity_amplitude * math::sine(kx * x[0]) * math::cosine(ky * x[1]);
+    v[1] = -scene.velocity_amplitude * math::cosine(kx * x[0]) * math::sine(ky * x[1]);
   }
   // A standing sound wave at its velocity maximum: density starts uniform,
   // so the wave is the single mode u = A sin(kx) cos(omega t).
   if (scene.initial_velocity == InitialVelocity::sound_wave) {
-    v[0] = scene.velocity_amplitude * std::sin(2.0 * math::pi / scene.size[0] * x[0]);
+    v[0] = scene.velocity_amplitude * math::sine(2.0 * math::pi / scene.size[0] * x[0]);
   }
   return v;
 }
@@ -157,7 +157,7 @@ void append_particle(const Scene& scene, const SiteConstants& constants, const V
     const double z = x[dim - 1];
     const double rho = scene.atmosphere_density(z);
     result.mass.push_back(rho * constants.volume * squeeze);
-    result.entropy.push_back(scene.atmosphere_pressure(z) / std::pow(rho, scene.eos.gamma));
+    result.entropy.push_back(scene.atmosphere_pressure(z) / math::power(rho, scene.eos.gamma));
   } else {
     result.mass.push_back(constants.mass);
   }

@@ -41,6 +41,7 @@ add_test(NAME linear_theory COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/l
 # The w metric itself: exact linear w on displaced particle layers scores
 # exactly when the linear w is taken at the particles (docs/mountain-waves.md, section 3).
 add_test(NAME mountain_wave_metrics COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/mountain_waves.py --self-check)
+add_test(NAME no_platform_math COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/no_platform_math.sh ${CMAKE_SOURCE_DIR})
 add_test(NAME cli_verify COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_verify.sh $<TARGET_FILE:revsph> ${CMAKE_SOURCE_DIR}/cases)
 add_test(NAME cli_bad_days COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_days.sh $<TARGET_FILE:revsph> ${CMAKE_SOURCE_DIR}/cases)
 add_test(NAME cli_dissipation COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_dissipation.sh $<TARGET_FILE:revsph> ${CMAKE_SOURCE_DIR}/cases)

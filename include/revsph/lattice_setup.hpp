@@ -33,7 +33,7 @@ void build_lattice_state(const Scene& scene, const LatticeChoice& lattice, Initi
   // rounded no coarser than a double (2^11 of headroom, far beyond any
   // compression a weakly compressible or gas scene reaches).
   state.density_quantum =
-      std::ldexp(1.0, static_cast<int>(std::floor(std::log2(scene.density))) - (Traits::is_lattice ? 40 : 52));
+      std::ldexp(1.0, math::floor_log2(scene.density) - (Traits::is_lattice ? 40 : 52));
   const Vector3 lower = scene.box_lower();
   const Vector3 upper = scene.box_upper();
   std::array<double, Dim> extent_quanta{};

@@ -6,6 +6,7 @@
 #pragma once
 
 #include "revsph/simulation.hpp"
+#include "revsph/math.hpp"
 
 namespace revsph {
 
@@ -90,7 +91,7 @@ void Simulation<Dim, Number>::set_up_dissipation(const Scene& scene) {
   if (scene.viscosity > 0) {
     if (!Traits::is_lattice || Dim != 2) throw InputError("sph.viscosity: needs a 2D scene on a lattice width");
     viscosity_ = PairViscosity<Dim, Number>(scene.viscosity, scene.kernel, scene.support_radius(), scene.signal_speed(),
-                                            std::pow(scene.spacing, Dim), dt_);
+                                            math::whole_power(scene.spacing, Dim), dt_);
     atmosphere_.reversible_damping.hold_buffers(state_.size());
     info_.terms.push_back(viscosity_.describe());
   }

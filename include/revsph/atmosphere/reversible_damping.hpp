@@ -22,6 +22,7 @@
 #pragma once
 
 #include "revsph/atmosphere/sponge.hpp"
+#include "revsph/math.hpp"
 #include "revsph/atmosphere/terrain.hpp"
 #include "revsph/engine.hpp"
 #include "revsph/failure.hpp"
@@ -52,7 +53,7 @@ public:
     if (!sponge.enabled && !zones.enabled) return;
     enabled_ = true;
     // dz: the power of two of lattice units nearest to 1 m (at least 1).
-    const int exponent = std::max(0, static_cast<int>(std::lround(std::log2(1.0 / state.position_quantum))));
+    const int exponent = std::max(0, -math::floor_log2(state.position_quantum)); // the quantum is a power of two
     shift_ = std::min(exponent, 62);
     const double dz = std::ldexp(state.position_quantum, shift_);
     if (sponge.enabled) {

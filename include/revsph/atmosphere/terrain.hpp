@@ -47,7 +47,7 @@ struct Sponge {
 
   double damping_rate(double z) const {
     if (!enabled || z <= bottom) return 0.0;
-    const double s = std::sin(0.5 * math::pi * std::min(1.0, (z - bottom) / (top - bottom)));
+    const double s = math::sine(0.5 * math::pi * std::min(1.0, (z - bottom) / (top - bottom)));
     return rate * s * s;
   }
 };
@@ -72,7 +72,7 @@ struct LateralZones {
     if (!enabled) return 0.0;
     const double d = distance_to_end(x);
     if (d >= width) return 0.0;
-    const double s = std::sin(0.5 * math::pi * std::max(0.0, (width - d) / width));
+    const double s = math::sine(0.5 * math::pi * std::max(0.0, (width - d) / width));
     return rate * s * s;
   }
 };

@@ -27,10 +27,12 @@ struct WaveModeShape {
         inverse_two_h(0.5 / scale_height), amplitude(mode.amplitude) {}
 
   // exp(z/2H) sin(m z) cos(k x): w per unit W.
-  double shape(double x, double z) const { return std::exp(z * inverse_two_h) * std::sin(m * z) * std::cos(k * x); }
+  double shape(double x, double z) const {
+    return math::exponential(z * inverse_two_h) * math::sine(m * z) * math::cosine(k * x);
+  }
   double horizontal_velocity(double x, double z) const {
-    return -(amplitude / k) * std::exp(z * inverse_two_h) * (m * std::cos(m * z) - std::sin(m * z) * inverse_two_h) *
-           std::sin(k * x);
+    return -(amplitude / k) * math::exponential(z * inverse_two_h) *
+           (m * math::cosine(m * z) - math::sine(m * z) * inverse_two_h) * math::sine(k * x);
   }
   double vertical_velocity(double x, double z) const { return amplitude * shape(x, z); }
   // omega^2 = N^2 k^2 / (k^2 + m^2 + 1/(4 H^2)), the anelastic dispersion
