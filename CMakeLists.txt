@@ -10,17 +10,28 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS ON) # native __int128 in <type_traits> and <limits>
 
 # Deterministic floating point is part of the product (docs/foundations.md, invariant 6):
-# no contraction into FMA, never -ffast-math.
-add_compile_options(-ffp-contract=off -fno-fast-math -Wall -Wextra)
-set(CMAKE_CXX_FLAGS_RELEASE "-O3")
+# no contraction into FMA, never -ffast-math. The flags are options only so
+# that tools/verify_builds.sh can show `revsph verify` failing without them.
+set(REVSPH_FLOATING_POINT_FLAGS "-ffp-contract=off -fno-fast-math" CACHE STRING
+    "floating-point flags; anything but the default breaks the same-bits promise")
+set(REVSPH_OPTIMIZATION "-O3" CACHE STRING "optimisation flags of the Release build (verify passes at -O0 to -O3)")
+separate_arguments(revsph_floating_point_flags UNIX_COMMAND "${REVSPH_FLOATING_POINT_FLAGS}")
+add_compile_options(${revsph_floating_point_flags} -Wall -Wextra)
+set(CMAKE_CXX_FLAGS_RELEASE "${REVSPH_OPTIMIZATION}")
+# OFF: the engine and revsph_verify only, without HDF5, zlib and the CLI
+# (for a platform that lacks them; tools/verify_builds.sh cross-builds the same set).
+option(REVSPH_WITH_IO "build the snapshot and picture writers, the revsph CLI and the tests" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
-find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(tomlplusplus REQUIRED)
-find_package(CLI11 REQUIRED)
-find_package(doctest REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+if(REVSPH_WITH_IO)
+  find_package(HDF5 REQUIRED COMPONENTS C)
+  find_package(CLI11 REQUIRED)
+  find_package(doctest REQUIRED)
+  find_package(ZLIB REQUIRED)
+endif()
 
 # The embedded default scene: the coarse dam break, compiled into the binary
 # so `revsph run` works without any file.
@@ -38,7 +49,8 @@ if(NOT REVSPH_GIT_COMMIT)
   set(REVSPH_GIT_COMMIT "unknown")
 endif()
 
-add_library(revsph_core
+# The engine: scene reading, setup, the stepper, diagnostics, verify cases.
+add_library(revsph_engine
   src/lattice.cpp
   src/names.cpp
   src/scene.cpp
@@ -50,25 +62,30 @@ add_library(revsph_core
   src/engine_3d.cpp
   src/json.cpp
   src/integrator.cpp
-  src/io/snapshot.cpp
-  src/io/picture.cpp
-  src/io/output.cpp
   src/verify/verify_cases.cpp
   ${CMAKE_BINARY_DIR}/generated/default_scene.cpp
   ${CMAKE_BINARY_DIR}/generated/golden_hashes.cpp)
-target_include_directories(revsph_core PUBLIC include)
-target_compile_definitions(revsph_core PUBLIC
+target_include_directories(revsph_engine PUBLIC include)
+target_compile_definitions(revsph_engine PUBLIC
   REVSPH_VERSION="${PROJECT_VERSION}" REVSPH_GIT_COMMIT="${REVSPH_GIT_COMMIT}")
-find_package(ZLIB REQUIRED)
-target_include_directories(revsph_core PRIVATE ${HDF5_INCLUDE_DIRS})
-target_link_libraries(revsph_core PUBLIC Eigen3::Eigen Boost::boost tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX
-                      ${HDF5_C_LIBRARIES} ZLIB::ZLIB)
+target_link_libraries(revsph_engine PUBLIC Eigen3::Eigen Boost::boost tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX)
 
-add_executable(revsph src/cli/main.cpp src/cli/commands.cpp src/cli/run_context.cpp src/cli/progress.cpp
-               src/cli/verify_command.cpp)
-target_link_libraries(revsph PRIVATE revsph_core CLI11::CLI11)
+# The canonical runs against the golden hashes, without the CLI's dependencies.
+add_executable(revsph_verify src/cli/verify_main.cpp src/cli/verify_command.cpp)
+target_link_libraries(revsph_verify PRIVATE revsph_engine)
+
+if(REVSPH_WITH_IO)
+  # Snapshots, pictures and the run's output folder.
+  add_library(revsph_core src/io/snapshot.cpp src/io/picture.cpp src/io/output.cpp)
+  target_include_directories(revsph_core PRIVATE ${HDF5_INCLUDE_DIRS})
+  target_link_libraries(revsph_core PUBLIC revsph_engine ${HDF5_C_LIBRARIES} ZLIB::ZLIB)
+
+  add_executable(revsph src/cli/main.cpp src/cli/commands.cpp src/cli/run_context.cpp src/cli/progress.cpp
+                 src/cli/verify_command.cpp)
+  target_link_libraries(revsph PRIVATE revsph_core CLI11::CLI11)
+endif()
 
 include(CTest)
-if(BUILD_TESTING)
+if(BUILD_TESTING AND REVSPH_WITH_IO)
   add_subdirectory(tests)
 endif()

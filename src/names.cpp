@@ -42,4 +42,9 @@ std::string integrator_name(IntegratorType type) { return name_of(type); }
 bool parse_width(const std::string& text, Width& width) { return parse_name(text, width); }
 std::string width_name(Width width) { return name_of(width); }
 
+bool is_picture_field(const std::string& field) {
+  return field == "speed" || field == "rho" || field == "P" || field == "kind" || field == "w" || field == "u_minus_U";
+}
+std::string picture_fields() { return "speed, rho, P, kind, w, u_minus_U"; }
+
 } // namespace revsph

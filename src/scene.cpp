@@ -1,6 +1,5 @@
 #include "revsph/scene.hpp"
 #include "revsph/math.hpp"
-#include "revsph/io/picture.hpp"
 #include "revsph/names.hpp"
 #include "revsph/scene_values.hpp"
 

@@ -42,6 +42,13 @@ add_test(NAME linear_theory COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/l
 # exactly when the linear w is taken at the particles (docs/mountain-waves.md, section 3).
 add_test(NAME mountain_wave_metrics COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/mountain_waves.py --self-check)
 add_test(NAME no_platform_math COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/no_platform_math.sh ${CMAKE_SOURCE_DIR})
+# The same bits from another compiler and another CPU architecture: the
+# engine built with clang++ -O2, and cross-built for aarch64 and run under
+# qemu-user, each through `verify` (tools/verify_builds.sh; other variants,
+# including the broken-flags controls, are run from there by hand).
+add_test(NAME verify_clang COMMAND bash ${CMAKE_SOURCE_DIR}/tools/verify_builds.sh clang-O2)
+add_test(NAME verify_aarch64 COMMAND bash ${CMAKE_SOURCE_DIR}/tools/verify_builds.sh aarch64)
+set_tests_properties(verify_clang verify_aarch64 PROPERTIES ENVIRONMENT REVSPH_VERIFY_BUILDS=${CMAKE_BINARY_DIR}/verify-builds)
 add_test(NAME cli_verify COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_verify.sh $<TARGET_FILE:revsph> ${CMAKE_SOURCE_DIR}/cases)
 add_test(NAME cli_bad_days COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_days.sh $<TARGET_FILE:revsph> ${CMAKE_SOURCE_DIR}/cases)
 add_test(NAME cli_dissipation COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_dissipation.sh $<TARGET_FILE:revsph> ${CMAKE_SOURCE_DIR}/cases)
@@ -57,5 +64,5 @@ if(MPFR_LIBRARY AND GMP_LIBRARY AND MPFR_INCLUDE_DIR)
   target_link_libraries(math_accuracy PRIVATE ${MPFR_LIBRARY} ${GMP_LIBRARY})
   add_test(NAME math_accuracy COMMAND math_accuracy)
 else()
-  message(STATUS "MPFR or GMP not found (Debian: libmpfr-dev, libgmp-dev): math_accuracy is not built")
+  message(FATAL_ERROR "MPFR or GMP not found (Debian: libmpfr-dev, libgmp-dev; tools/install-deps.sh installs them): the math accuracy test needs them")
 endif()

@@ -3,7 +3,8 @@
 # Run as root (or with sudo available). Safe to run again.
 set -euo pipefail
 packages=(g++ cmake make git libeigen3-dev libboost-dev libhdf5-dev doctest-dev
-          libtomlplusplus-dev libcli11-dev python3 python3-numpy python3-h5py python3-matplotlib python3-scipy libmpfr-dev libgmp-dev)
+          libtomlplusplus-dev libcli11-dev python3 python3-numpy python3-h5py python3-matplotlib python3-scipy libmpfr-dev libgmp-dev
+          clang g++-aarch64-linux-gnu qemu-user)
 missing=()
 for package in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed"; then

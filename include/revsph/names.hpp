@@ -60,4 +60,8 @@ std::string choices_of() {
   return out;
 }
 
+// The fields a run's picture can show (output.picture).
+bool is_picture_field(const std::string& field);
+std::string picture_fields(); // "speed, rho, P, kind, w, u_minus_U"
+
 } // namespace revsph

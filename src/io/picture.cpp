@@ -1,5 +1,6 @@
 #include "revsph/io/picture.hpp"
 #include "revsph/io/snapshot.hpp"
+#include "revsph/names.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -234,11 +235,6 @@ struct AxisScale {
 AxisScale axis_scale(double span) { return span >= 10000.0 ? AxisScale{1000.0, "km"} : AxisScale{1.0, "m"}; }
 
 } // namespace
-
-bool is_picture_field(const std::string& field) {
-  return field == "speed" || field == "rho" || field == "P" || field == "kind" || field == "w" || field == "u_minus_U";
-}
-std::string picture_fields() { return "speed, rho, P, kind, w, u_minus_U"; }
 
 PictureFrame picture_frame(const Scene& scene) {
   PictureFrame frame;

@@ -6,6 +6,7 @@
 #pragma once
 
 #include "revsph/engine.hpp"
+#include "revsph/names.hpp" // is_picture_field
 
 #include <string>
 
@@ -33,7 +34,5 @@ std::pair<double, double> write_picture(const std::string& path, const StateReco
 
 // speed, rho, P, kind, w (the vertical velocity) or u_minus_U (the
 // horizontal velocity less the background flow).
-bool is_picture_field(const std::string& field);
-std::string picture_fields(); // "speed, rho, P, kind, w, u_minus_U"
 
 } // namespace revsph
