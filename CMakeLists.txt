@@ -8,6 +8,8 @@ endif()
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS ON) # native __int128 in <type_traits> and <limits>
+# The static libraries also go into the Python module (a shared object).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 # Deterministic floating point is part of the product (docs/foundations.md, invariant 6):
 # no contraction into FMA, never -ffast-math. The flags are options only so
@@ -21,6 +23,7 @@ set(CMAKE_CXX_FLAGS_RELEASE "${REVSPH_OPTIMIZATION}")
 # OFF: the engine and revsph_verify only, without HDF5, zlib and the CLI
 # (for a platform that lacks them; tools/verify_builds.sh cross-builds the same set).
 option(REVSPH_WITH_IO "build the snapshot and picture writers, the revsph CLI and the tests" ON)
+option(REVSPH_PYTHON "build the Python module (pybind11) into build/python/revsph" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
@@ -80,9 +83,31 @@ if(REVSPH_WITH_IO)
   target_include_directories(revsph_core PRIVATE ${HDF5_INCLUDE_DIRS})
   target_link_libraries(revsph_core PUBLIC revsph_engine ${HDF5_C_LIBRARIES} ZLIB::ZLIB)
 
-  add_executable(revsph src/cli/main.cpp src/cli/commands.cpp src/cli/run_context.cpp src/cli/progress.cpp
-                 src/cli/verify_command.cpp)
-  target_link_libraries(revsph PRIVATE revsph_core CLI11::CLI11)
+  # The commands, shared by the revsph program and the Python module.
+  add_library(revsph_cli src/cli/commands.cpp src/cli/run_context.cpp src/cli/progress.cpp src/cli/summaries.cpp
+              src/cli/verify_command.cpp)
+  target_link_libraries(revsph_cli PUBLIC revsph_core)
+  add_executable(revsph src/cli/main.cpp)
+  target_link_libraries(revsph PRIVATE revsph_cli CLI11::CLI11)
+endif()
+
+if(REVSPH_WITH_IO AND REVSPH_PYTHON)
+  # The Python package: the compiled module and python/revsph's files, laid
+  # out in build/python/revsph so that PYTHONPATH=build/python imports it.
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG REQUIRED)
+  pybind11_add_module(_revsph MODULE src/python/module.cpp)
+  target_link_libraries(_revsph PRIVATE revsph_cli)
+  set(revsph_python_package ${CMAKE_BINARY_DIR}/python/revsph)
+  set_target_properties(_revsph PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${revsph_python_package})
+  file(GLOB revsph_python_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/python/revsph/*.py)
+  add_custom_command(TARGET _revsph POST_BUILD
+                     COMMAND ${CMAKE_COMMAND} -E copy_if_different ${revsph_python_sources} ${revsph_python_package}/)
+  set(REVSPH_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages" CACHE STRING
+      "where cmake --install puts the revsph package, relative to the install prefix")
+  install(TARGETS _revsph LIBRARY DESTINATION ${REVSPH_PYTHON_INSTALL_DIR}/revsph)
+  install(FILES ${revsph_python_sources} DESTINATION ${REVSPH_PYTHON_INSTALL_DIR}/revsph)
+  install(TARGETS revsph revsph_verify RUNTIME DESTINATION bin)
 endif()
 
 include(CTest)

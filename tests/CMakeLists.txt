@@ -49,6 +49,12 @@ add_test(NAME no_platform_math COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/no_platf
 add_test(NAME verify_clang COMMAND bash ${CMAKE_SOURCE_DIR}/tools/verify_builds.sh clang-O2)
 add_test(NAME verify_aarch64 COMMAND bash ${CMAKE_SOURCE_DIR}/tools/verify_builds.sh aarch64)
 set_tests_properties(verify_clang verify_aarch64 PROPERTIES ENVIRONMENT REVSPH_VERIFY_BUILDS=${CMAKE_BINARY_DIR}/verify-builds)
+if(TARGET _revsph)
+  # The Python interface, through pytest.
+  add_test(NAME python COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;REVSPH_CLI=$<TARGET_FILE:revsph>;REVSPH_CASES=${CMAKE_SOURCE_DIR}/cases;OMP_NUM_THREADS=1")
+endif()
 add_test(NAME cli_verify COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_verify.sh $<TARGET_FILE:revsph> ${CMAKE_SOURCE_DIR}/cases)
 add_test(NAME cli_bad_days COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_days.sh $<TARGET_FILE:revsph> ${CMAKE_SOURCE_DIR}/cases)
 add_test(NAME cli_dissipation COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_dissipation.sh $<TARGET_FILE:revsph> ${CMAKE_SOURCE_DIR}/cases)

@@ -2,7 +2,7 @@
 # Installs the Debian 12 packages revsph needs, only those missing.
 # Run as root (or with sudo available). Safe to run again.
 set -euo pipefail
-packages=(g++ cmake make git libeigen3-dev libboost-dev libhdf5-dev doctest-dev
+packages=(g++ cmake make git pybind11-dev python3-pybind11 python3-dev python3-pytest libeigen3-dev libboost-dev libhdf5-dev doctest-dev
           libtomlplusplus-dev libcli11-dev python3 python3-numpy python3-h5py python3-matplotlib python3-scipy libmpfr-dev libgmp-dev
           clang g++-aarch64-linux-gnu qemu-user)
 missing=()

@@ -7,6 +7,7 @@
 #include "revsph/lattice.hpp"
 #include "revsph/scene.hpp"
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -97,6 +98,23 @@ struct StateRecord {
   std::size_t size() const { return id.size(); }
 };
 
+// The engine's own per-particle arrays in slot order (cell-sorted; ids[slot]
+// is the particle there), for zero-copy views. The memory stays the same
+// for the engine's life: a step re-sorts the values in place, so views show
+// the current slot order. element_bytes: 4 or 8 for int32, int64 and the
+// float reference; 0 (no view) for the 128-bit widths and double_double.
+struct LatticeArrays {
+  Width width = Width::int64;
+  int dimension = 2;
+  std::size_t count = 0;
+  std::size_t element_bytes = 0;
+  std::array<const void*, 3> position{}, momentum{};
+  const std::uint32_t* id = nullptr;
+  const std::uint8_t* kind = nullptr; // 0 fluid, 1 wall
+  std::array<double, 3> extent{};     // box extent, lattice units
+  std::array<bool, 3> periodic{};
+};
+
 // Called every few steps with the number of steps done in the current call.
 using ProgressCallback = std::function<void(long long steps_done)>;
 
@@ -117,6 +135,11 @@ public:
   virtual std::uint64_t state_hash() = 0;
   // q, p and the dissipation buffers only (state_views.hpp: phase_space_hash_of).
   virtual std::uint64_t phase_space_hash() = 0;
+  virtual LatticeArrays lattice_arrays() = 0;
+  // Moves particle `id` by `units` lattice units along `axis` (an exact
+  // perturbation of q, for forward/reverse experiments). Periodic axes wrap;
+  // a move out of a walled box throws InputError and changes nothing.
+  virtual void perturb_position(std::size_t id, int axis, long long units) = 0;
   virtual std::vector<std::string> total_momentum() const = 0; // per axis, exact
   virtual EnergyReport energy() = 0;
   virtual double max_speed() const = 0; // m/s, fluid particles
@@ -149,6 +172,7 @@ public:
   // Asks the stepper to stop after the current step (from a signal handler:
   // only sets a flag). advance() then returns early; steps_done() says where.
   virtual void request_stop() = 0;
+  virtual void clear_stop() = 0; // after a stop has been handled, so the engine can run on
   virtual bool stop_requested() const = 0;
 };
 

@@ -38,11 +38,12 @@ public:
 
   void advance(long long steps, const ProgressCallback& progress) override;
   void flip_momenta() override;
-  // Positions and momenta, then the dissipation buffers (when the scene has them).
   std::uint64_t state_hash() override {
     return state_hash_of(export_state(), phase_space_hash(), dt_, scene_.canonical_text);
   }
   std::uint64_t phase_space_hash() override { return phase_space_hash_of(live_view()); }
+  LatticeArrays lattice_arrays() override;
+  void perturb_position(std::size_t id, int axis, long long units) override;
   std::vector<std::string> total_momentum() const override { return total_momentum_of(state_); }
   EnergyReport energy() override {
     ensure_forces();
@@ -66,6 +67,7 @@ public:
   StateRecord export_state() override;
   void import_state(const StateRecord& record) override;
   void request_stop() override { stop_ = 1; }
+  void clear_stop() override { stop_ = 0; }
   bool stop_requested() const override { return stop_ != 0; }
 
 private:

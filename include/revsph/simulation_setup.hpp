@@ -153,4 +153,51 @@ void Simulation<Dim, Number>::import_state(const StateRecord& record) {
   }
 }
 
+template <int Dim, class Number>
+LatticeArrays Simulation<Dim, Number>::lattice_arrays() {
+  using Traits = NumberTraits<Number>;
+  LatticeArrays arrays;
+  auto& particles = state_.particles;
+  arrays.width = info_.lattice.width;
+  arrays.dimension = Dim;
+  arrays.count = particles.size();
+  arrays.element_bytes = (std::is_same_v<Number, std::int32_t> || std::is_same_v<Number, std::int64_t> ||
+                          std::is_same_v<Number, double>) ? sizeof(Number) : 0;
+  for (int axis = 0; axis < Dim; ++axis) {
+    arrays.position[axis] = particles.position[axis].data();
+    arrays.momentum[axis] = particles.momentum[axis].data();
+    arrays.extent[axis] = Traits::to_double(state_.geometry.extent[axis]);
+    arrays.periodic[axis] = state_.geometry.periodic[axis];
+  }
+  arrays.id = particles.id.data();
+  arrays.kind = reinterpret_cast<const std::uint8_t*>(particles.kind.data());
+  return arrays;
+}
+
+template <int Dim, class Number>
+void Simulation<Dim, Number>::perturb_position(std::size_t id, int axis, long long units) {
+  using Traits = NumberTraits<Number>;
+  if (axis < 0 || axis >= Dim) throw InputError("perturb: axis " + std::to_string(axis) + " of a " + std::to_string(Dim) + "D scene");
+  const auto slot_of = state_.slots_by_id();
+  if (id >= slot_of.size()) throw InputError("perturb: no particle " + std::to_string(id) + " (" + std::to_string(slot_of.size()) + " particles)");
+  Number& q = state_.particles.position[axis][slot_of[id]];
+  const Number extent = state_.geometry.extent[axis];
+  if constexpr (Traits::is_lattice) {
+    int128 moved = Traits::widen(q) + static_cast<int128>(units);
+    const int128 size = Traits::widen(extent);
+    if (state_.geometry.periodic[axis]) {
+      moved %= size;
+      if (moved < 0) moved += size;
+    } else if (moved < 0 || moved >= size) {
+      throw InputError("perturb: particle " + std::to_string(id) + " would leave the box along axis " + std::to_string(axis));
+    }
+    q = static_cast<Number>(moved);
+  } else {
+    (void)q;
+    (void)extent;
+    throw InputError("perturb: lattice units exist on the integer lattices only, not on the float reference");
+  }
+  state_.impulses_valid = false;
+}
+
 } // namespace revsph

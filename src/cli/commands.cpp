@@ -6,6 +6,7 @@
 #include "revsph/io/snapshot.hpp"
 #include "revsph/json.hpp"
 #include "run_context.hpp"
+#include "summaries.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -37,54 +38,6 @@ void describe(const RunContext& context) {
   if (context.restarted) std::printf("continuing from step %lld, t = %.6g s\n", context.engine->steps_done(), context.engine->time());
   for (const auto& note : info.setup_steps) std::printf("setup before t = 0: %s\n", note.c_str());
 }
-
-// Peak resident memory of the process so far, bytes.
-long long peak_rss_bytes() {
-  struct rusage usage {};
-  getrusage(RUSAGE_SELF, &usage);
-  return static_cast<long long>(usage.ru_maxrss) * 1024;
-}
-
-void add_common_json(JsonObject& json, const RunContext& context) {
-  const EngineInfo& info = context.engine->info();
-  json.add("case", context.scene.name)
-      .add("scene_file", context.scene.source_path)
-      .add("particles", static_cast<long long>(info.fluid_particles + info.wall_particles))
-      .add("fluid_particles", static_cast<long long>(info.fluid_particles))
-      .add("wall_particles", static_cast<long long>(info.wall_particles))
-      .add("threads", static_cast<long long>(context.threads))
-      .add("lattice", width_name(info.lattice.width))
-      .add("lattice_bits", static_cast<long long>(info.lattice.bits_available))
-      .add("dt", info.dt)
-      .add("integrator", integrator_name(context.scene.integrator))
-      .add("kernel", kernel_name(context.scene.kernel))
-      .add("support_factor", context.scene.support_factor)
-      .add("density_method", density_method_name(context.scene.density_method))
-      .add("energy_tolerance", context.scene.energy_tolerance)
-      .add("energy_check_every", context.scene.energy_check_every)
-      .add("peak_rss_bytes", peak_rss_bytes())
-      .add("reversible", info.irreversible_terms.empty());
-  const DissipationReport dissipation = context.engine->dissipation();
-  if (dissipation.buffered) {
-    json.add("buffer_bits_total", static_cast<long long>(dissipation.buffer_bits_total))
-        .add("buffer_bits_max_particle", static_cast<long long>(dissipation.buffer_bits_max_particle))
-        .add("damped_particle_steps", dissipation.damped_particle_steps);
-  }
-}
-
-struct Timing {
-  double seconds = 0;
-  long long steps = 0;
-  void add(const Timing& other) {
-    seconds += other.seconds;
-    steps += other.steps;
-  }
-  double particle_steps_per_second(const Engine& engine, bool fluid_only = false) const {
-    const auto& info = engine.info();
-    const double particles = static_cast<double>(info.fluid_particles + (fluid_only ? 0 : info.wall_particles));
-    return seconds > 0 ? particles * static_cast<double>(steps) / seconds : 0.0;
-  }
-};
 
 // Positions at the snapshot points of a forward leg, to measure the
 // reversal error when the backward leg passes the same time.
@@ -306,19 +259,6 @@ int command_run(const CommonOptions& common, const RunOptions& options) {
 
 namespace {
 
-// What a roundtrip measured at its turn and at its start.
-struct RoundtripRecord {
-  std::vector<std::string> momentum_initial;
-  EnergyReport energy_initial;
-  std::string hash_initial;
-  std::string hash_turn, turn_snapshot, picture;
-  EnergyReport energy_turn;
-  DissipationReport dissipation_turn;
-  double max_speed_turn = 0;
-  std::vector<std::string> momentum_final;
-  EnergyReport energy_final;
-};
-
 // The two legs of a roundtrip, with the turn recorded between them. From a
 // snapshot the run is reversed first: back N steps (recovering the state N
 // steps earlier), then forward again to the snapshot. Returns false when a
@@ -374,41 +314,6 @@ void print_comparison(const Engine& engine, const CompareReport& comparison, con
   }
 }
 
-void print_roundtrip_json(RunContext& context, long long steps, bool backward_first, const RoundtripRecord& record,
-                          const Timing& timing, const CompareReport& comparison, const std::string& end_snapshot) {
-  Engine& engine = *context.engine;
-  JsonObject json;
-  add_common_json(json, context);
-  json.add("steps", steps)
-      .add("backward_first", backward_first)
-      .add("state_hash", hex64(engine.state_hash()))
-      .add("state_hash_turn", record.hash_turn)
-      .add("phase_space_hash", hex64(engine.phase_space_hash()))
-      .add("total_momentum_initial", record.momentum_initial)
-      .add("total_momentum_final", record.momentum_final)
-      .add("energy_initial", record.energy_initial.total())
-      .add("energy_turn", record.energy_turn.total())
-      .add("energy_final", record.energy_final.total())
-      .add("max_speed_turn", record.max_speed_turn)
-      .add("energy_change_max", engine.energy_change_max())
-      .add("failed", false)
-      .add("wall_seconds", timing.seconds)
-      .add("particle_steps_per_second", timing.particle_steps_per_second(engine))
-      .add("fluid_particle_steps_per_second", timing.particle_steps_per_second(engine, true))
-      .add("exact", comparison.exact)
-      .add("particles_differing", static_cast<long long>(comparison.particles_differing))
-      .add("max_lattice_diff", comparison.max_lattice_difference)
-      .add("max_position_diff", comparison.max_position_difference)
-      .add("buffers_differing", static_cast<long long>(comparison.buffers_differing))
-      .add("buffer_bits_total_turn", static_cast<long long>(record.dissipation_turn.buffer_bits_total))
-      .add("buffer_bits_max_particle_turn", static_cast<long long>(record.dissipation_turn.buffer_bits_max_particle))
-      .add("damped_particle_steps_turn", record.dissipation_turn.damped_particle_steps)
-      .add("turn_snapshot", record.turn_snapshot)
-      .add("last_snapshot", end_snapshot)
-      .add("picture", record.picture);
-  std::printf("%s\n", json.text().c_str());
-}
-
 } // namespace
 
 int command_roundtrip(const CommonOptions& common, const RunOptions& options) {
@@ -459,7 +364,9 @@ int command_roundtrip(const CommonOptions& common, const RunOptions& options) {
     print_comparison(engine, comparison, record.dissipation_turn);
     for (const auto& term : engine.info().irreversible_terms) std::printf("irreversible: %s\n", term.c_str());
     print_outputs(context, record.picture);
-    if (common.json) print_roundtrip_json(context, steps, backward_first, record, timing, comparison, end_snapshot);
+    if (common.json) {
+      std::printf("%s\n", roundtrip_json(context, steps, backward_first, record, timing, comparison, end_snapshot).text().c_str());
+    }
     return comparison.exact ? 0 : exit_not_exact;
   });
 }
@@ -513,20 +420,7 @@ int command_info(const CommonOptions& common) {
       std::printf("reversible: no\n");
       for (const auto& term : info.irreversible_terms) std::printf("  irreversible: %s\n", term.c_str());
     }
-    if (common.json) {
-      JsonObject json;
-      add_common_json(json, context);
-      json.add("dimension", static_cast<long long>(scene.dimension))
-          .add("position_quantum_exponent", static_cast<long long>(info.lattice.quanta.position_exponent))
-          .add("momentum_quantum_exponent", static_cast<long long>(info.lattice.quanta.momentum_exponent))
-          .add("bits_extent", static_cast<long long>(info.lattice.bits_extent))
-          .add("bits_momentum", static_cast<long long>(info.lattice.bits_momentum))
-          .add("bits_needed", static_cast<long long>(info.lattice.bits_needed))
-          .add("bits_headroom", static_cast<long long>(info.lattice.bits_headroom))
-          .add("lattice_reason", info.lattice.reason)
-          .add("irreversible_terms", info.irreversible_terms);
-      std::printf("%s\n", json.text().c_str());
-    }
+    if (common.json) std::printf("%s\n", info_json(context).text().c_str());
     return 0;
   });
 }

@@ -19,7 +19,8 @@ constexpr long long max_steps = 1000000000000000LL; // 10^15
 constexpr double max_until = 1e15;                  // s
 
 struct CommonOptions {
-  std::string case_path; // empty: the embedded default scene
+  std::string case_path; // empty: scene_text, or the embedded default scene
+  std::string scene_text; // a scene as TOML text (the Python module's), used when case_path is empty
   std::vector<std::string> overrides;
   int threads = 0; // 0: OpenMP's default
   bool json = false;

@@ -43,6 +43,8 @@ RunContext open_run_context(const CommonOptions& common, bool with_output) {
     overrides.insert(overrides.end(), common.overrides.begin(), common.overrides.end());
     context.scene = parse_scene_text(snapshot.metadata.scene_toml, snapshot.metadata.scene_source, overrides);
     context.restarted = true;
+  } else if (common.case_path.empty() && !common.scene_text.empty()) {
+    context.scene = parse_scene_text(common.scene_text, "<scene text>", common.overrides);
   } else if (common.case_path.empty()) {
     context.scene = parse_scene_text(default_scene_text(), "<embedded dam_break_coarse>", common.overrides);
   } else {

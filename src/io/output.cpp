@@ -82,21 +82,25 @@ RunOutput::RunOutput(const Scene& scene, std::string directory, const Snapshot* 
   }
 }
 
-SnapshotMetadata RunOutput::metadata(Engine& engine, const StateRecord& state) const {
+SnapshotMetadata snapshot_metadata(const Scene& scene, Engine& engine, const StateRecord& state, const std::string& run_id) {
   SnapshotMetadata meta;
-  meta.case_name = scene_.name;
-  meta.scene_source = scene_.source_path;
-  meta.scene_toml = scene_.source_text;
-  for (const auto& assignment : scene_.overrides) meta.scene_overrides += assignment + "\n";
+  meta.case_name = scene.name;
+  meta.scene_source = scene.source_path;
+  meta.scene_toml = scene.source_text;
+  for (const auto& assignment : scene.overrides) meta.scene_overrides += assignment + "\n";
   meta.program_version = REVSPH_VERSION;
   meta.git_commit = REVSPH_GIT_COMMIT;
   meta.phase_space_hash = hex64(engine.phase_space_hash());
-  meta.state_hash = hex64(state_hash_of(state, engine.phase_space_hash(), engine.info().dt, scene_.canonical_text));
-  meta.run_id = run_id_;
+  meta.state_hash = hex64(state_hash_of(state, engine.phase_space_hash(), engine.info().dt, scene.canonical_text));
+  meta.run_id = run_id;
   meta.time = engine.time();
   meta.dt = engine.info().dt;
-  meta.box_lower = scene_.box_lower();
+  meta.box_lower = scene.box_lower();
   return meta;
+}
+
+SnapshotMetadata RunOutput::metadata(Engine& engine, const StateRecord& state) const {
+  return snapshot_metadata(scene_, engine, state, run_id_);
 }
 
 std::string RunOutput::snapshot(Engine& engine, const std::string& tag) {

@@ -22,6 +22,9 @@ struct SeriesEntry {
   std::size_t particles;
 };
 
+// What a snapshot of `state` (the engine's export) records about the run.
+SnapshotMetadata snapshot_metadata(const Scene& scene, Engine& engine, const StateRecord& state, const std::string& run_id);
+
 class RunOutput {
 public:
   // directory empty: output disabled (nothing is written). `restart`: the

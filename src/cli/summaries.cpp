@@ -1,0 +1,94 @@
+#include "summaries.hpp"
+
+#include "revsph/io/snapshot.hpp" // hex64
+#include "revsph/names.hpp"
+
+#include <sys/resource.h>
+
+namespace revsph::cli {
+
+long long peak_rss_bytes() {
+  struct rusage usage {};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<long long>(usage.ru_maxrss) * 1024;
+}
+
+void add_common_json(JsonObject& json, const RunContext& context) {
+  const EngineInfo& info = context.engine->info();
+  json.add("case", context.scene.name)
+      .add("scene_file", context.scene.source_path)
+      .add("particles", static_cast<long long>(info.fluid_particles + info.wall_particles))
+      .add("fluid_particles", static_cast<long long>(info.fluid_particles))
+      .add("wall_particles", static_cast<long long>(info.wall_particles))
+      .add("threads", static_cast<long long>(context.threads))
+      .add("lattice", width_name(info.lattice.width))
+      .add("lattice_bits", static_cast<long long>(info.lattice.bits_available))
+      .add("dt", info.dt)
+      .add("integrator", integrator_name(context.scene.integrator))
+      .add("kernel", kernel_name(context.scene.kernel))
+      .add("support_factor", context.scene.support_factor)
+      .add("density_method", density_method_name(context.scene.density_method))
+      .add("energy_tolerance", context.scene.energy_tolerance)
+      .add("energy_check_every", context.scene.energy_check_every)
+      .add("peak_rss_bytes", peak_rss_bytes())
+      .add("reversible", info.irreversible_terms.empty());
+  const DissipationReport dissipation = context.engine->dissipation();
+  if (dissipation.buffered) {
+    json.add("buffer_bits_total", static_cast<long long>(dissipation.buffer_bits_total))
+        .add("buffer_bits_max_particle", static_cast<long long>(dissipation.buffer_bits_max_particle))
+        .add("damped_particle_steps", dissipation.damped_particle_steps);
+  }
+}
+
+JsonObject info_json(const RunContext& context) {
+  const EngineInfo& info = context.engine->info();
+  JsonObject json;
+  add_common_json(json, context);
+  json.add("dimension", static_cast<long long>(context.scene.dimension))
+      .add("position_quantum_exponent", static_cast<long long>(info.lattice.quanta.position_exponent))
+      .add("momentum_quantum_exponent", static_cast<long long>(info.lattice.quanta.momentum_exponent))
+      .add("bits_extent", static_cast<long long>(info.lattice.bits_extent))
+      .add("bits_momentum", static_cast<long long>(info.lattice.bits_momentum))
+      .add("bits_needed", static_cast<long long>(info.lattice.bits_needed))
+      .add("bits_headroom", static_cast<long long>(info.lattice.bits_headroom))
+      .add("lattice_reason", info.lattice.reason)
+      .add("irreversible_terms", info.irreversible_terms);
+  return json;
+}
+
+JsonObject roundtrip_json(RunContext& context, long long steps, bool backward_first, const RoundtripRecord& record,
+                          const Timing& timing, const CompareReport& comparison, const std::string& end_snapshot) {
+  Engine& engine = *context.engine;
+  JsonObject json;
+  add_common_json(json, context);
+  json.add("steps", steps)
+      .add("backward_first", backward_first)
+      .add("state_hash", hex64(engine.state_hash()))
+      .add("state_hash_turn", record.hash_turn)
+      .add("phase_space_hash", hex64(engine.phase_space_hash()))
+      .add("total_momentum_initial", record.momentum_initial)
+      .add("total_momentum_final", record.momentum_final)
+      .add("energy_initial", record.energy_initial.total())
+      .add("energy_turn", record.energy_turn.total())
+      .add("energy_final", record.energy_final.total())
+      .add("max_speed_turn", record.max_speed_turn)
+      .add("energy_change_max", engine.energy_change_max())
+      .add("failed", false)
+      .add("wall_seconds", timing.seconds)
+      .add("particle_steps_per_second", timing.particle_steps_per_second(engine))
+      .add("fluid_particle_steps_per_second", timing.particle_steps_per_second(engine, true))
+      .add("exact", comparison.exact)
+      .add("particles_differing", static_cast<long long>(comparison.particles_differing))
+      .add("max_lattice_diff", comparison.max_lattice_difference)
+      .add("max_position_diff", comparison.max_position_difference)
+      .add("buffers_differing", static_cast<long long>(comparison.buffers_differing))
+      .add("buffer_bits_total_turn", static_cast<long long>(record.dissipation_turn.buffer_bits_total))
+      .add("buffer_bits_max_particle_turn", static_cast<long long>(record.dissipation_turn.buffer_bits_max_particle))
+      .add("damped_particle_steps_turn", record.dissipation_turn.damped_particle_steps)
+      .add("turn_snapshot", record.turn_snapshot)
+      .add("last_snapshot", end_snapshot)
+      .add("picture", record.picture);
+  return json;
+}
+
+} // namespace revsph::cli
