@@ -22,8 +22,14 @@ constexpr NamedValue<InitialVelocity> initial_velocity_names[] = {{InitialVeloci
                                                                   {InitialVelocity::random, "random"},
                                                                   {InitialVelocity::sound_wave, "sound_wave"}};
 
+constexpr NamedValue<TerrainShape> terrain_shape_names[] = {{TerrainShape::agnesi, "agnesi"},
+                                                            {TerrainShape::gaussian, "gaussian"},
+                                                            {TerrainShape::ripples, "ripples"},
+                                                            {TerrainShape::table, "table"}};
+
 } // namespace
 
+template <> std::span<const NamedValue<TerrainShape>> names_of<TerrainShape>() { return terrain_shape_names; }
 template <> std::span<const NamedValue<KernelType>> names_of<KernelType>() { return kernel_names; }
 template <> std::span<const NamedValue<DensityMethod>> names_of<DensityMethod>() { return density_method_names; }
 template <> std::span<const NamedValue<EosType>> names_of<EosType>() { return eos_names; }

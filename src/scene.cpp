@@ -423,23 +423,64 @@ void read_wave_mode(const SceneDocument& reader, Scene& scene) {
   wave.reject_unknown_keys();
 }
 
-// [terrain].
+// [terrain]: the shape's parameters, or the table of a "table" profile
+// (terrain.profile, which terrain.table's CSV file is read into).
+void read_terrain_shape(SectionReader& terrain, Scene& scene) {
+  Terrain& ground = scene.terrain;
+  const std::string shape = terrain.text("shape", "agnesi");
+  if (!parse_name(shape, ground.shape)) terrain.fail("shape", "unknown shape '" + shape + "' (" + choices_of<TerrainShape>() + ")");
+  if (ground.shape != TerrainShape::table) {
+    ground.height = terrain.number("height", 100.0);
+    if (!(ground.height >= 0)) terrain.fail("height", "must not be negative");
+  }
+  ground.half_width = terrain.number("half_width", 10000.0);
+  check_positive(terrain, "half_width", ground.half_width);
+  if (ground.shape == TerrainShape::ripples) {
+    ground.ripple_wavelength = terrain.number("ripple_wavelength", 0.0);
+    check_positive(terrain, "ripple_wavelength", ground.ripple_wavelength);
+  }
+  const auto profile = terrain.pairs("profile");
+  if (ground.shape != TerrainShape::table) {
+    if (!profile.empty()) terrain.fail("profile", "is for terrain.shape = \"table\"");
+    return;
+  }
+  if (profile.size() < 2) terrain.fail("profile", "a table needs at least two [x, h] points (or terrain.table, a CSV file)");
+  const double period = scene.size[0];
+  for (std::size_t i = 0; i < profile.size(); ++i) {
+    if (profile[i][1] < 0) terrain.fail("profile", "point " + std::to_string(i + 1) + ": the height must not be negative");
+    if (i > 0 && !(profile[i][0] > profile[i - 1][0])) {
+      terrain.fail("profile", "point " + std::to_string(i + 1) + ": x must increase");
+    }
+    ground.table_x.push_back(profile[i][0]);
+    ground.table_h.push_back(profile[i][1]);
+  }
+  if (ground.table_x.front() != 0.0 || ground.table_x.back() != period) {
+    terrain.fail("profile", "the table must span the channel, x from 0 to domain.size x (" + std::to_string(period) + " m)");
+  }
+  if (ground.table_h.front() != ground.table_h.back()) {
+    terrain.fail("profile", "the channel is periodic: h at x = 0 and at x = domain.size x must be equal");
+  }
+  ground.height = *std::max_element(ground.table_h.begin(), ground.table_h.end());
+  // A height inherited from a base scene (or written) must agree with the table.
+  if (terrain.has("height") && terrain.number("height", 0.0) != ground.height) {
+    terrain.fail("height", "must equal the table's highest point, " + std::to_string(ground.height) + " m, or be left out");
+  }
+}
+
 void read_terrain(const SceneDocument& reader, Scene& scene) {
   const int dim = scene.dimension;
   SectionReader terrain = reader.section("terrain");
   if (reader.document.contains("terrain")) {
     scene.terrain.enabled = true;
-    scene.terrain.height = terrain.number("height", 100.0);
-    if (!(scene.terrain.height >= 0)) terrain.fail("height", "must not be negative");
-    scene.terrain.half_width = terrain.number("half_width", 10000.0);
-    check_positive(terrain, "half_width", scene.terrain.half_width);
+    read_terrain_shape(terrain, scene);
     scene.terrain.crest = terrain.number("crest", 0.5 * scene.size[0]);
     if (scene.terrain.crest < 0 || scene.terrain.crest > scene.size[0]) terrain.fail("crest", "must lie in [0, domain.size x]");
     scene.terrain.period = scene.size[0];
     if (!scene.isothermal_atmosphere) terrain.fail("height", "terrain needs initial.stratification = \"isothermal\"");
     if (dim != 2 || !scene.periodic[0] || scene.periodic[1]) terrain.fail("height", "terrain needs a 2D scene, periodic in x, walled in z");
     if (scene.terrain.height > 0.5 * scene.spacing * scene.wall_layers) {
-      terrain.fail("height", "must stay below half the wall-layer depth (domain.wall_layers x particles.spacing / 2)");
+      terrain.fail(scene.terrain.shape == TerrainShape::table ? "profile" : "height",
+                   "must stay below half the wall-layer depth (domain.wall_layers x particles.spacing / 2)");
     }
   }
   terrain.reject_unknown_keys();
@@ -682,6 +723,51 @@ void merge_over(toml::table& base, toml::table& top) {
   }
 }
 
+// terrain.table: a CSV file of "x, h" lines (m; a header line and lines
+// starting with '#' are skipped), relative to the scene file's folder, read
+// into terrain.profile so that the scene text holds the profile (snapshots
+// keep it; a restart needs no other file). Returns whether it read one.
+bool resolve_terrain_table(toml::table& document, const std::string& source_name) {
+  toml::table* terrain = document["terrain"].as_table();
+  const toml::node* node = terrain ? terrain->get("table") : nullptr;
+  if (!node) return false;
+  const std::string where = node_location(*node, source_name) + ": terrain.table: ";
+  if (!node->is_string()) throw InputError(where + "must be a string: the path of a CSV file of x, h lines");
+  if (terrain->contains("profile")) throw InputError(where + "give terrain.table or terrain.profile, not both");
+  const std::string path = (std::filesystem::path(source_name).parent_path() / node->as_string()->get()).lexically_normal().string();
+  std::error_code code;
+  if (std::filesystem::file_size(path, code) > max_scene_bytes || code) {
+    throw InputError(where + path + (code ? ": cannot read the file" : ": larger than a scene may be"));
+  }
+  std::ifstream file(path);
+  if (!file) throw InputError(where + path + ": cannot open the file");
+  toml::array profile;
+  int number = 0;
+  bool header_allowed = true;
+  for (std::string line; std::getline(file, line);) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos || line[line.find_first_not_of(" \t")] == '#') continue;
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream fields(line);
+    double x = 0, h = 0;
+    std::string rest;
+    if (!(fields >> x >> h) || (fields >> rest)) {
+      if (header_allowed) {
+        header_allowed = false;
+        continue;
+      }
+      throw InputError(path + ":" + std::to_string(number) + ": terrain.table: expected two numbers, x and h in m");
+    }
+    header_allowed = false;
+    if (!std::isfinite(x) || !std::isfinite(h)) throw InputError(path + ":" + std::to_string(number) + ": terrain.table: not a finite number");
+    profile.push_back(toml::array{x, h});
+  }
+  terrain->erase("table");
+  terrain->insert_or_assign("profile", std::move(profile));
+  return true;
+}
+
 std::string file_identity(const std::string& path) {
   std::error_code error;
   const auto canonical = std::filesystem::weakly_canonical(path, error);
@@ -734,13 +820,16 @@ toml::table resolved_document(const std::string& text, const std::string& source
   }
   std::vector<std::string> chain{file_identity(source_name)}, bases;
   resolve_base(document, source_name, chain, bases);
-  // A scene with bases is kept as one resolved text (what snapshots store),
-  // so a restart needs none of the files.
+  const bool table_read = resolve_terrain_table(document, source_name);
+  // A scene with bases or a terrain table is kept as one resolved text
+  // (what snapshots store), so a restart needs none of the files.
   resolved = text;
-  if (!bases.empty()) {
+  if (!bases.empty() || table_read) {
     std::ostringstream out;
-    out << "# " << source_name << " resolved over its base scenes:";
+    out << "# " << source_name << " resolved";
+    if (!bases.empty()) out << " over its base scenes:";
     for (auto base = bases.rbegin(); base != bases.rend(); ++base) out << ' ' << *base;
+    if (table_read) out << (bases.empty() ? "" : ";") << " terrain.table read into terrain.profile";
     out << "\n" << toml::toml_formatter(document) << "\n";
     resolved = out.str();
     if (resolved.size() > max_scene_bytes) throw InputError(too_long(source_name, resolved.size()));

@@ -82,6 +82,22 @@ Vector3 SectionReader::vector(const std::string& key, const Vector3& fallback, i
   return result;
 }
 
+std::vector<std::array<double, 2>> SectionReader::pairs(const std::string& key) {
+  std::vector<std::array<double, 2>> result;
+  const toml::node* node = find(key);
+  if (!node) return result;
+  const toml::array* array = node->as_array();
+  if (!array) fail(key, "must be an array of [x, h] pairs");
+  for (const toml::node& item : *array) {
+    const toml::array* pair = item.as_array();
+    if (!pair || pair->size() != 2) fail(key, "must be an array of [x, h] pairs");
+    const auto first = (*pair)[0].value<double>(), second = (*pair)[1].value<double>();
+    if (!first || !second || !std::isfinite(*first) || !std::isfinite(*second)) fail(key, "must hold finite numbers");
+    result.push_back({*first, *second});
+  }
+  return result;
+}
+
 std::array<bool, 3> SectionReader::flags(const std::string& key, const std::array<bool, 3>& fallback,
                                          int dimension) {
   const toml::node* node = find(key);

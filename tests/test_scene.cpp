@@ -383,3 +383,87 @@ TEST_CASE("the atmosphere scenes share one base: beta is one edit") {
 }
 
 } // TEST_SUITE
+
+TEST_SUITE("scene") {
+
+TEST_CASE("terrain shapes: Agnesi, Gaussian, ripples on a hill, and a table, with their errors") {
+  const std::string trex = parse_scene_file((std::filesystem::path(REVSPH_CASES_DIR) / "trex_baseline.toml").string(), {}).source_text;
+  const Terrain agnesi = parse_scene_text(trex, "trex.toml", {}).terrain;
+  CHECK(agnesi.shape == TerrainShape::agnesi);
+  CHECK(agnesi.elevation(200000.0) == 100.0);
+  CHECK(agnesi.elevation(210000.0) == doctest::Approx(50.0).epsilon(1e-15));
+  const Terrain gaussian = parse_scene_text(trex, "trex.toml", {"terrain.shape=\"gaussian\""}).terrain;
+  CHECK(gaussian.elevation(200000.0) == 100.0);
+  CHECK(gaussian.elevation(210000.0) == doctest::Approx(100.0 * std::exp(-1.0)).epsilon(1e-15));
+  const Terrain ripples =
+      parse_scene_text(trex, "trex.toml", {"terrain.shape=\"ripples\"", "terrain.ripple_wavelength=4000.0"}).terrain;
+  CHECK(ripples.elevation(200000.0) == 100.0);
+  CHECK(ripples.elevation(202000.0) == doctest::Approx(0.0).epsilon(1e-12)); // a trough, half a ripple from the crest
+  CHECK(ripples.elevation(204000.0) == doctest::Approx(100.0 * std::exp(-0.16)).epsilon(1e-15));
+  const std::string table = "terrain.profile=[[0.0, 10.0], [100000.0, 40.0], [200000.0, 100.0], [400000.0, 10.0]]";
+  const Terrain tabled = parse_scene_text(trex, "trex.toml", {"terrain.shape=\"table\"", table}).terrain;
+  CHECK(tabled.height == 100.0);
+  CHECK(tabled.elevation(50000.0) == 25.0);          // linear between the points
+  CHECK(tabled.elevation(300000.0) == 55.0);
+  CHECK(tabled.elevation(450000.0) == 25.0);         // periodic
+  CHECK(tabled.elevation(-350000.0) == 25.0);
+
+  auto refused = [&](const std::vector<std::string>& overrides, const std::string& expected) {
+    const std::string message = error_of(trex, overrides);
+    check_one_line(message);
+    CHECK_MESSAGE(message.find(expected) != std::string::npos, message);
+  };
+  refused({"terrain.shape=\"cone\""}, "terrain.shape: unknown shape 'cone' (agnesi, gaussian, ripples, table)");
+  refused({"terrain.shape=\"ripples\""}, "terrain.ripple_wavelength: must be positive");
+  refused({"terrain.profile=[[0.0, 1.0], [400000.0, 1.0]]"}, "terrain.profile: is for terrain.shape = \"table\"");
+  refused({"terrain.shape=\"table\"", "terrain.profile=[[0.0, 1.0]]"}, "at least two [x, h] points");
+  refused({"terrain.shape=\"table\"", "terrain.profile=[[0.0, 1.0], [300000.0, 1.0]]"}, "the table must span the channel");
+  refused({"terrain.shape=\"table\"", "terrain.profile=[[0.0, 1.0], [300000.0, 1.0], [200000.0, 1.0], [400000.0, 1.0]]"},
+          "point 3: x must increase");
+  refused({"terrain.shape=\"table\"", "terrain.profile=[[0.0, 1.0], [200000.0, -1.0], [400000.0, 1.0]]"},
+          "point 2: the height must not be negative");
+  refused({"terrain.shape=\"table\"", "terrain.profile=[[0.0, 1.0], [200000.0, 100.0], [400000.0, 2.0]]"},
+          "h at x = 0 and at x = domain.size x must be equal");
+  refused({"terrain.shape=\"table\"", "terrain.profile=[[0.0, 1.0], [200000.0, 90.0], [400000.0, 1.0]]"},
+          "terrain.height: must equal the table's highest point");
+  refused({"terrain.shape=\"table\"", "terrain.profile=[[0.0, 1.0], [200000.0, 2000.0], [400000.0, 1.0]]", "terrain.height=2000.0"},
+          "must stay below half the wall-layer depth");
+}
+
+TEST_CASE("terrain.table: a CSV file read into the scene, so a snapshot needs no other file; errors name the file and line") {
+  const auto folder = std::filesystem::temp_directory_path() / ("revsph_terrain_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(folder);
+  const std::string base = (std::filesystem::path(REVSPH_CASES_DIR) / "trex_baseline.toml").string();
+  const std::string scene_path = (folder / "ridge.toml").string();
+  std::ofstream(scene_path) << "[scene]\nbase = \"" << base << "\"\n[terrain]\nshape = \"table\"\ntable = \"ridge.csv\"\n";
+  std::ofstream(folder / "ridge.csv") << "x, h\n# a triangle\n0, 10\n200000, 100\r\n400000, 10\n";
+  const Scene scene = parse_scene_file(scene_path, {});
+  CHECK(scene.terrain.elevation(100000.0) == 55.0);
+  CHECK(scene.source_text.find("profile") != std::string::npos);
+  CHECK(scene.source_text.find("ridge.csv") == std::string::npos);
+  std::filesystem::remove(folder / "ridge.csv");
+  const Scene again = parse_scene_text(scene.source_text, scene_path, {}); // the snapshot's text, the CSV gone
+  CHECK(again.terrain.table_h == scene.terrain.table_h);
+  CHECK(again.canonical_text == scene.canonical_text);
+
+  std::ofstream(folder / "ridge.csv") << "x, h\n0, 10\n200000, 100, 3\n400000, 10\n";
+  std::string message;
+  try {
+    parse_scene_file(scene_path, {});
+  } catch (const InputError& error) {
+    message = error.what();
+  }
+  CHECK(message == (folder / "ridge.csv").string() + ":3: terrain.table: expected two numbers, x and h in m");
+  std::filesystem::remove(folder / "ridge.csv");
+  try {
+    parse_scene_file(scene_path, {});
+    message.clear();
+  } catch (const InputError& error) {
+    message = error.what();
+  }
+  CHECK(message.find(":5: terrain.table: ") != std::string::npos);
+  CHECK(message.find("ridge.csv: cannot read the file") != std::string::npos);
+  std::filesystem::remove_all(folder);
+}
+
+} // TEST_SUITE

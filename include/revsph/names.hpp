@@ -31,6 +31,7 @@ template <> std::span<const NamedValue<EosType>> names_of<EosType>();
 template <> std::span<const NamedValue<IntegratorType>> names_of<IntegratorType>();
 template <> std::span<const NamedValue<Width>> names_of<Width>();
 template <> std::span<const NamedValue<InitialVelocity>> names_of<InitialVelocity>();
+template <> std::span<const NamedValue<TerrainShape>> names_of<TerrainShape>();
 
 template <class Enum>
 bool parse_name(std::string_view text, Enum& value) {

@@ -7,6 +7,7 @@
 
 #include <set>
 #include <string>
+#include <vector>
 #include <toml++/toml.h>
 
 namespace revsph {
@@ -23,6 +24,8 @@ public:
   // A vector of `dimension` numbers.
   Vector3 vector(const std::string& key, const Vector3& fallback, int dimension);
   std::array<bool, 3> flags(const std::string& key, const std::array<bool, 3>& fallback, int dimension);
+  // An array of [a, b] pairs of finite numbers (empty when the key is absent).
+  std::vector<std::array<double, 2>> pairs(const std::string& key);
 
   // Throws for the first key present in the table that no read asked for.
   void reject_unknown_keys() const;

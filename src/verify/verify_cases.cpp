@@ -85,6 +85,11 @@ std::vector<VerifyCase> verify_cases(const std::string& directory) {
              {"particles.spacing=1000.0", "initial.relaxation_steps=20", "initial.density_matching_sweeps=10"}, 40);
   trex_case("trex_proxy_restart", "restart in the middle: the uninterrupted run's bits", {}, 50, Mode::restart);
   trex_case("trex_proxy_lateral_zones", "lateral relaxation zones (buffered)", {"lateral_zones.width=8000.0"}, 50);
+  trex_case("trex_proxy_ripples", "ripples on a Gaussian hill (terrain shape)",
+            {"terrain.shape=\"ripples\"", "terrain.ripple_wavelength=4000.0"}, 30);
+  trex_case("trex_proxy_table", "a tabulated terrain profile",
+            {"terrain.shape=\"table\"", "terrain.profile=[[0.0,0.0],[20000.0,10.0],[30000.0,100.0],[45000.0,30.0],[60000.0,0.0]]"},
+            30);
   scene_case("dam_break_coarse_viscous_roundtrip", "buffered pair viscosity, forward and back", "dam_break_coarse",
              {"sph.viscosity=0.5"}, 100, Mode::roundtrip);
   scene_case("taylor_green", "periodic vortex (sin, cos at setup)", "taylor_green", {}, 40);

@@ -6,19 +6,29 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace revsph {
 
-// Witch of Agnesi h(x) = h_m a^2 / (x^2 + a^2) around `crest`, on a
-// periodic x axis of length `period`: x is the distance to the nearest
-// image of the crest (the kink half a period away has slope ~1e-6 for the
-// T-REX mountain in a 400 km channel).
+// The ground h(x) on a periodic x axis of length `period`, one of
+//   agnesi    h_m a^2 / (d^2 + a^2)                    (Witch of Agnesi)
+//   gaussian  h_m exp(-(d/a)^2)
+//   ripples   h_m exp(-(d/a)^2) cos^2(pi d / lambda)   (small ripples on a broad hill)
+//   table     linear interpolation between [x, h] points spanning [0, period]
+// with d the distance from x to the nearest image of the crest (the kink of
+// the Agnesi ridge half a period away has slope ~1e-6 for the T-REX
+// mountain in a 400 km channel).
+enum class TerrainShape { agnesi, gaussian, ripples, table };
+
 struct Terrain {
   bool enabled = false;
-  double height = 0.0;     // h_m, m
-  double half_width = 0.0; // a, m
-  double crest = 0.0;      // x of the crest, m
-  double period = 0.0;     // m, the x extent of the domain
+  TerrainShape shape = TerrainShape::agnesi;
+  double height = 0.0;            // h_m, m (table: its highest point)
+  double half_width = 0.0;        // a, m (table: the scale of the picture's window)
+  double crest = 0.0;             // x of the crest, m (table: the window's centre)
+  double period = 0.0;            // m, the x extent of the domain
+  double ripple_wavelength = 0.0; // lambda, m (ripples)
+  std::vector<double> table_x, table_h; // table: x from 0 to period, increasing; h(0) = h(period)
 
   double distance_to_crest(double x) const {
     double d = std::fmod(x - crest, period);
@@ -28,8 +38,36 @@ struct Terrain {
   }
   double elevation(double x) const {
     if (!enabled) return 0.0;
-    const double d = distance_to_crest(x);
-    return height * half_width * half_width / (d * d + half_width * half_width);
+    switch (shape) {
+    case TerrainShape::agnesi: {
+      const double d = distance_to_crest(x);
+      return height * half_width * half_width / (d * d + half_width * half_width);
+    }
+    case TerrainShape::gaussian: {
+      const double r = distance_to_crest(x) / half_width;
+      return height * math::exponential(-r * r);
+    }
+    case TerrainShape::ripples: {
+      const double d = distance_to_crest(x);
+      const double r = d / half_width;
+      const double c = math::cosine(math::pi * d / ripple_wavelength);
+      return height * math::exponential(-r * r) * c * c;
+    }
+    case TerrainShape::table: return table_elevation(x);
+    }
+    return 0.0;
+  }
+
+private:
+  double table_elevation(double x) const {
+    double at = std::fmod(x, period);
+    if (at < 0) at += period;
+    const auto upper = std::upper_bound(table_x.begin(), table_x.end(), at);
+    if (upper == table_x.begin()) return table_h.front();
+    if (upper == table_x.end()) return table_h.back();
+    const std::size_t i = static_cast<std::size_t>(upper - table_x.begin());
+    const double t = (at - table_x[i - 1]) / (table_x[i] - table_x[i - 1]);
+    return table_h[i - 1] + t * (table_h[i] - table_h[i - 1]);
   }
 };
 
