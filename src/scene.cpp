@@ -435,9 +435,11 @@ void read_terrain_shape(SectionReader& terrain, Scene& scene) {
   }
   ground.half_width = terrain.number("half_width", 10000.0);
   check_positive(terrain, "half_width", ground.half_width);
+  ground.ripple_wavelength = terrain.number("ripple_wavelength", 0.0);
   if (ground.shape == TerrainShape::ripples) {
-    ground.ripple_wavelength = terrain.number("ripple_wavelength", 0.0);
     check_positive(terrain, "ripple_wavelength", ground.ripple_wavelength);
+  } else if (terrain.has("ripple_wavelength")) {
+    terrain.fail("ripple_wavelength", "is for terrain.shape = \"ripples\"");
   }
   const auto profile = terrain.pairs("profile");
   if (ground.shape != TerrainShape::table) {

@@ -415,6 +415,7 @@ TEST_CASE("terrain shapes: Agnesi, Gaussian, ripples on a hill, and a table, wit
   };
   refused({"terrain.shape=\"cone\""}, "terrain.shape: unknown shape 'cone' (agnesi, gaussian, ripples, table)");
   refused({"terrain.shape=\"ripples\""}, "terrain.ripple_wavelength: must be positive");
+  refused({"terrain.ripple_wavelength=4000.0"}, "terrain.ripple_wavelength: is for terrain.shape = \"ripples\"");
   refused({"terrain.profile=[[0.0, 1.0], [400000.0, 1.0]]"}, "terrain.profile: is for terrain.shape = \"table\"");
   refused({"terrain.shape=\"table\"", "terrain.profile=[[0.0, 1.0]]"}, "at least two [x, h] points");
   refused({"terrain.shape=\"table\"", "terrain.profile=[[0.0, 1.0], [300000.0, 1.0]]"}, "the table must span the channel");
