@@ -392,6 +392,10 @@ TEST_CASE("terrain shapes: Agnesi, Gaussian, ripples on a hill, and a table, wit
   CHECK(agnesi.shape == TerrainShape::agnesi);
   CHECK(agnesi.elevation(200000.0) == 100.0);
   CHECK(agnesi.elevation(210000.0) == doctest::Approx(50.0).epsilon(1e-15));
+  // info's line: the steepest slope of the Agnesi ridge is (3 sqrt 3 / 8) h_m / a.
+  const std::string line = describe_terrain(agnesi, "agnesi");
+  const double steepest = std::stod(line.substr(line.find("steepest slope ") + 15));
+  CHECK(steepest == doctest::Approx(3.0 * std::sqrt(3.0) / 8.0 * 100.0 / 10000.0).epsilon(1e-4));
   const Terrain gaussian = parse_scene_text(trex, "trex.toml", {"terrain.shape=\"gaussian\""}).terrain;
   CHECK(gaussian.elevation(200000.0) == 100.0);
   CHECK(gaussian.elevation(210000.0) == doctest::Approx(100.0 * std::exp(-1.0)).epsilon(1e-15));

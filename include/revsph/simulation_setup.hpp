@@ -5,6 +5,7 @@
 // simulation.hpp, whose class it completes.
 #pragma once
 
+#include "revsph/names.hpp"
 #include "revsph/simulation.hpp"
 #include "revsph/math.hpp"
 
@@ -65,6 +66,7 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
   compute_forces();
   if (scene.relaxation_steps > 0 && start == EngineStart::fresh) relax(scene.relaxation_steps, scene.relaxation_damping);
   if (scene.wave_mode.enabled) info_.setup_steps.push_back(excite_wave_mode(state_, scene));
+  if (scene.terrain.enabled) info_.terms.push_back(describe_terrain(scene.terrain, name_of(scene.terrain.shape)));
   if (scene.flow_velocity != 0.0) {
     info_.terms.push_back(start_flow(state_, scene));
     atmosphere_.flow_velocity = scene.flow_velocity;

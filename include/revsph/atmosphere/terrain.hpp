@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
+#include <string>
 #include <vector>
 
 namespace revsph {
@@ -70,6 +72,23 @@ private:
     return table_h[i - 1] + t * (table_h[i] - table_h[i - 1]);
   }
 };
+
+// The line `info` prints for the ground: its shape, highest point and
+// steepest slope (differences over 65536 equal steps of the channel).
+inline std::string describe_terrain(const Terrain& terrain, const std::string& shape_name) {
+  constexpr int samples = 65536;
+  const double step = terrain.period / samples;
+  double steepest = 0.0;
+  double previous = terrain.elevation(0.0);
+  for (int i = 1; i <= samples; ++i) {
+    const double here = terrain.elevation(i * step);
+    steepest = std::max(steepest, std::fabs(here - previous) / step);
+    previous = here;
+  }
+  std::ostringstream text;
+  text << "terrain: " << shape_name << ", highest point " << terrain.height << " m, steepest slope " << steepest;
+  return text.str();
+}
 
 // Rayleigh damping under the lid, tau(z) = rate sin^2(pi/2 (z - z_b)/(z_t - z_b))
 // for z_b <= z <= z_t, acting on u - U and w (Durran & Klemp 1983).
