@@ -30,8 +30,6 @@ int width_bits(Width width) {
 }
 
 namespace {
-// Exponent e of the largest power of two 2^e that is <= value.
-int floor_log2(double value) { return math::floor_log2(value); }
 // Bits for integers of magnitude up to value, sign included.
 int signed_bits(double magnitude_in_quanta) {
   return 1 + std::max(1, math::ceil_log2(std::max(magnitude_in_quanta, 2.0)));
@@ -41,9 +39,9 @@ int signed_bits(double magnitude_in_quanta) {
 LatticeChoice choose_lattice(const LatticeRequest& request, double extent, double min_mass,
                              double max_mass) {
   LatticeChoice choice;
-  choice.quanta.position_exponent = floor_log2(request.position_resolution);
+  choice.quanta.position_exponent = math::floor_log2(request.position_resolution);
   // dp resolves velocity_resolution for the lightest particle.
-  choice.quanta.momentum_exponent = floor_log2(min_mass * request.velocity_resolution);
+  choice.quanta.momentum_exponent = math::floor_log2(min_mass * request.velocity_resolution);
   // Twice the extent: a periodic image of a coordinate lies up to one extent
   // beyond the box.
   choice.bits_extent = signed_bits(2.0 * extent / choice.quanta.position());

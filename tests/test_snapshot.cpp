@@ -36,12 +36,8 @@ SnapshotMetadata metadata_of(const Scene& scene, Engine& engine) {
 
 // A fresh engine of the snapshot's own scene, carrying its state.
 std::unique_ptr<Engine> engine_from(const Snapshot& snapshot) {
-  std::vector<std::string> overrides;
-  std::stringstream lines(snapshot.metadata.scene_overrides);
-  for (std::string line; std::getline(lines, line);) {
-    if (!line.empty()) overrides.push_back(line);
-  }
-  auto engine = make_engine(parse_scene_text(snapshot.metadata.scene_toml, snapshot.metadata.scene_source, overrides));
+  auto engine = make_engine(parse_scene_text(snapshot.metadata.scene_toml, snapshot.metadata.scene_source,
+                                             override_lines(snapshot.metadata.scene_overrides)));
   engine->import_state(snapshot.state);
   return engine;
 }

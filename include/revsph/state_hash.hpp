@@ -7,7 +7,9 @@
 #include "revsph/lattice.hpp"
 
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
+#include <string>
 #include <string_view>
 
 namespace revsph {
@@ -41,5 +43,12 @@ private:
   }
   std::uint64_t hash_ = 1469598103934665603ull;
 };
+
+// A hash as the summaries, snapshots and golden file write it: 16 hex digits.
+inline std::string hex64(std::uint64_t value) {
+  char buffer[20];
+  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(value));
+  return buffer;
+}
 
 } // namespace revsph

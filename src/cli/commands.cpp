@@ -223,12 +223,13 @@ int command_run(const CommonOptions& common, const RunOptions& options) {
     const EnergyReport energy_final = engine.energy();
     const auto momentum_final = engine.total_momentum();
     const double rate = timing.particle_steps_per_second(engine);
+    const std::string state_hash = hex64(engine.state_hash());
     std::printf("ran %lld steps to t = %.6g s in %.3f s: %.4g particle-steps/s\n", steps, engine.time(), timing.seconds, rate);
     std::printf("energy %.10g -> %.10g J (relative change %.3g); max speed %.4g m/s\n", energy_initial.total(),
                 energy_final.total(), (energy_final.total() - energy_initial.total()) / std::fabs(energy_initial.total()),
                 engine.max_speed());
     std::printf("total momentum [%s] -> [%s] (lattice units); state hash %s\n", join(momentum_initial).c_str(),
-                join(momentum_final).c_str(), hex64(engine.state_hash()).c_str());
+                join(momentum_final).c_str(), state_hash.c_str());
     print_outputs(context, picture);
     if (common.json) {
       JsonObject json;
@@ -236,7 +237,7 @@ int command_run(const CommonOptions& common, const RunOptions& options) {
       json.add("steps", steps)
           .add("steps_done", engine.steps_done())
           .add("time", engine.time())
-          .add("state_hash", hex64(engine.state_hash()))
+          .add("state_hash", state_hash)
           .add("phase_space_hash", hex64(engine.phase_space_hash()))
           .add("total_momentum_initial", momentum_initial)
           .add("total_momentum_final", momentum_final)

@@ -11,12 +11,6 @@
 
 namespace revsph {
 
-std::string hex64(std::uint64_t value) {
-  char buffer[20];
-  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(value));
-  return buffer;
-}
-
 namespace {
 
 // The temporary name a file is written under before its rename.
@@ -545,7 +539,8 @@ void read_conveyor(const Reader& reader, hsize_t n, ConveyorTable& table) {
 // the scene's canonical form included. Older files get their state hash
 // computed here.
 void verify_hashes(const Reader& reader, long long version, const StateRecord& state, SnapshotMetadata& meta) {
-  const std::string recomputed = hex64(phase_space_hash(state));
+  const std::uint64_t phase_space = phase_space_hash(state);
+  const std::string recomputed = hex64(phase_space);
   if (state.width == Width::double_double) {
     if (!reader.has_attribute("stored_state_hash")) {
       reader.fail("double_double snapshot without stored_state_hash: its data cannot be verified");
@@ -566,7 +561,7 @@ void verify_hashes(const Reader& reader, long long version, const StateRecord& s
   } catch (const InputError& error) {
     reader.fail(std::string("its scene cannot be read: ") + error.what());
   }
-  const std::string full = hex64(state_hash_of(state, phase_space_hash(state), meta.dt, scene));
+  const std::string full = hex64(state_hash_of(state, phase_space, meta.dt, scene));
   if (version < 3) {
     meta.state_hash = full;
   } else if (full != meta.state_hash) {

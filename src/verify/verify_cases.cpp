@@ -1,5 +1,6 @@
 #include "revsph/verify.hpp"
 #include "revsph/scene.hpp"
+#include "revsph/state_hash.hpp"
 
 #include <cstdio>
 #include <sstream>
@@ -30,12 +31,6 @@ Scene trex_proxy(const std::string& directory, const std::vector<std::string>& e
 std::string hex_double(double value) {
   char text[64];
   std::snprintf(text, sizeof text, "%a", value);
-  return text;
-}
-
-std::string hex_hash(std::uint64_t hash) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
   return text;
 }
 
@@ -104,8 +99,8 @@ std::string golden_line(const std::string& name, Engine& engine) {
   const EngineInfo& info = engine.info();
   std::ostringstream line;
   line << name << ' ' << width_name(info.lattice.width) << ' ' << info.lattice.quanta.position_exponent << ' '
-       << info.lattice.quanta.momentum_exponent << ' ' << hex_double(info.dt) << ' ' << hex_hash(engine.phase_space_hash())
-       << ' ' << hex_hash(engine.state_hash());
+       << info.lattice.quanta.momentum_exponent << ' ' << hex_double(info.dt) << ' ' << hex64(engine.phase_space_hash())
+       << ' ' << hex64(engine.state_hash());
   return line.str();
 }
 

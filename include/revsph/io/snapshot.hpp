@@ -48,8 +48,6 @@ void write_snapshot(const std::string& path, const StateRecord& state, const Sna
 // InputError "path: what".
 Snapshot read_snapshot(const std::string& path);
 
-std::string hex64(std::uint64_t value);
-
 // The --set overrides a snapshot records, one per line, as a list.
 std::vector<std::string> override_lines(const std::string& text);
 
