@@ -27,11 +27,17 @@ set(CMAKE_CXX_FLAGS_RELEASE "${REVSPH_OPTIMIZATION}")
 # (for a platform that lacks them; tools/verify_builds.sh cross-builds the same set).
 option(REVSPH_WITH_IO "build the snapshot and picture writers, the revsph CLI and the tests" ON)
 option(REVSPH_PYTHON "build the Python module (pybind11) into build/python/revsph" ON)
+# ON: `mpirun -n K build/revsph ...` splits the pair loops over K ranks with
+# the same bits as one rank (docs/parallel.md); the binary still runs alone.
+option(REVSPH_MPI "build with MPI (Open MPI) for runs on several ranks" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+if(REVSPH_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
 if(REVSPH_WITH_IO)
   find_package(HDF5 REQUIRED COMPONENTS C)
   find_package(CLI11 REQUIRED)
@@ -68,6 +74,7 @@ add_library(revsph_engine
   src/engine_3d.cpp
   src/json.cpp
   src/integrator.cpp
+  src/ranks.cpp
   src/verify/verify_cases.cpp
   ${CMAKE_BINARY_DIR}/generated/default_scene.cpp
   ${CMAKE_BINARY_DIR}/generated/golden_hashes.cpp)
@@ -75,6 +82,10 @@ target_include_directories(revsph_engine PUBLIC include)
 target_compile_definitions(revsph_engine PUBLIC
   REVSPH_VERSION="${PROJECT_VERSION}" REVSPH_GIT_COMMIT="${REVSPH_GIT_COMMIT}")
 target_link_libraries(revsph_engine PUBLIC Eigen3::Eigen Boost::boost tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX)
+if(REVSPH_MPI)
+  target_link_libraries(revsph_engine PUBLIC MPI::MPI_CXX)
+  set_source_files_properties(src/ranks.cpp PROPERTIES COMPILE_DEFINITIONS REVSPH_WITH_MPI)
+endif()
 
 # The canonical runs against the golden hashes, without the CLI's dependencies.
 add_executable(revsph_verify src/cli/verify_main.cpp src/cli/verify_command.cpp)

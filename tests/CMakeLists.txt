@@ -64,6 +64,9 @@ endif()
 add_test(NAME cli_verify COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_verify.sh $<TARGET_FILE:revsph> ${CMAKE_SOURCE_DIR}/cases)
 add_test(NAME cli_bad_days COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_days.sh $<TARGET_FILE:revsph> ${CMAKE_SOURCE_DIR}/cases)
 add_test(NAME cli_dissipation COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_dissipation.sh $<TARGET_FILE:revsph> ${CMAKE_SOURCE_DIR}/cases)
+# Several ranks, the bits of one (skipped, with the reason, in a build without MPI).
+add_test(NAME cli_mpi COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_mpi.sh $<TARGET_FILE:revsph> ${CMAKE_SOURCE_DIR}/cases)
+set_tests_properties(cli_mpi PROPERTIES SKIP_RETURN_CODE 77)
 
 # The accuracy of include/revsph/portable_math.hpp against MPFR at 200 bits:
 # its own executable (it links MPFR), about 20 s on one core.

@@ -4,5 +4,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/install-deps.sh
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+# With MPI (the installer brings Open MPI): the same binary also runs alone.
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DREVSPH_MPI=ON "$@" >/dev/null
 cmake --build build -j "$(nproc)"

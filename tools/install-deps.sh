@@ -4,7 +4,7 @@
 set -euo pipefail
 packages=(g++ cmake make git pybind11-dev python3-pybind11 python3-dev python3-pytest libeigen3-dev libboost-dev libhdf5-dev doctest-dev
           libtomlplusplus-dev libcli11-dev python3 python3-numpy python3-h5py python3-matplotlib python3-scipy libmpfr-dev libgmp-dev
-          clang g++-aarch64-linux-gnu qemu-user linux-perf)
+          clang g++-aarch64-linux-gnu qemu-user linux-perf libopenmpi-dev openmpi-bin)
 missing=()
 for package in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed"; then

@@ -56,7 +56,7 @@ cross() {
   # The generated sources (golden hashes, default scene) of a native configure.
   cmake -S . -B "$dir/configure" -DREVSPH_WITH_IO=OFF -DBUILD_TESTING=OFF > "$dir.log" 2>&1 || return 1
   local sources=(src/lattice.cpp src/names.cpp src/scene.cpp src/scene_values.cpp src/setup.cpp src/footprint.cpp
-                 src/engine.cpp src/engine_2d.cpp src/engine_3d.cpp src/json.cpp src/integrator.cpp
+                 src/engine.cpp src/engine_2d.cpp src/engine_3d.cpp src/json.cpp src/integrator.cpp src/ranks.cpp
                  src/verify/verify_cases.cpp src/cli/verify_main.cpp src/cli/verify_command.cpp
                  "$dir/configure/generated/default_scene.cpp" "$dir/configure/generated/golden_hashes.cpp")
   local objects=()

@@ -109,29 +109,68 @@ struct CellGrid {
     }
   }
 
-  // Splits the layers into 2 * threads slabs of about equal particle
-  // counts; one slab (no threading) when there are too few layers.
-  void plan_slabs(int threads) {
-    const std::int64_t layers = count[Dim - 1];
+  // This rank's cells, [rank_first_cell, rank_end_cell): whole layers, the
+  // layers split between the ranks by particle count (ranks.hpp). The pair
+  // loop visits the pairs of these cells only.
+  std::int64_t rank_first_cell = 0, rank_end_cell = 0;
+
+  // Splits this rank's layers into 2 * threads slabs of about equal
+  // particle counts; one slab (no threading) when there are too few layers.
+  void plan_slabs(int threads, int rank = 0, int ranks = 1) {
     const std::int64_t per_layer = cells_per_layer();
-    std::int64_t slabs = 2 * static_cast<std::int64_t>(threads);
+    const std::vector<std::int64_t> by_rank = split_layers(0, count[Dim - 1], ranks);
+    const std::int64_t first = by_rank[rank], end = by_rank[rank + 1];
+    rank_first_cell = first * per_layer;
+    rank_end_cell = end * per_layer;
+    const std::int64_t slabs = 2 * static_cast<std::int64_t>(threads);
     slab_first_cell.clear();
-    slab_first_cell.push_back(0);
-    if (threads <= 1 || layers < slabs) {
-      slab_first_cell.push_back(cells());
+    if (threads <= 1 || end - first < slabs) {
+      slab_first_cell = {rank_first_cell, rank_end_cell};
       return;
     }
-    const double total = start.back();
-    std::int64_t previous = 0;
-    for (std::int64_t s = 1; s < slabs; ++s) {
-      const double target = total * static_cast<double>(s) / static_cast<double>(slabs);
-      // At least one layer per slab, leaving one for every slab after.
-      std::int64_t layer = previous + 1;
-      while (layer < layers - (slabs - s) && start[layer * per_layer] < target) ++layer;
-      slab_first_cell.push_back(layer * per_layer);
+    for (std::int64_t layer : split_layers(first, end, slabs)) slab_first_cell.push_back(layer * per_layer);
+  }
+
+  // The candidate pairs the loop tests on this rank: each particle of its
+  // cells with the later ones of its cell and those of the forward cells.
+  std::int64_t rank_pair_candidates() const {
+    std::int64_t total = 0;
+    for (std::int64_t cell = rank_first_cell; cell < rank_end_cell; ++cell) {
+      const std::int64_t here = start[cell + 1] - start[cell];
+      std::int64_t ahead = 0;
+      for (int k = 0; k < run_count[cell]; ++k) {
+        const Run& run = runs[cell * forward + k];
+        ahead += start[run.end_cell()] - start[run.first_cell];
+      }
+      total += here * (here - 1) / 2 + here * ahead;
+    }
+    return total;
+  }
+
+  // Layer boundaries (parts + 1 of them) splitting layers [first, end) into
+  // parts of about equal particle counts: each part at least one layer when
+  // there are as many layers as parts, else some parts are empty.
+  std::vector<std::int64_t> split_layers(std::int64_t first, std::int64_t end, std::int64_t parts) const {
+    const std::int64_t per_layer = cells_per_layer();
+    const double low = start[first * per_layer];
+    const double total = start[end * per_layer] - low;
+    std::vector<std::int64_t> bounds{first};
+    std::int64_t previous = first;
+    for (std::int64_t s = 1; s < parts; ++s) {
+      const double target = low + total * static_cast<double>(s) / static_cast<double>(parts);
+      std::int64_t layer = previous;
+      if (end - first >= parts) {
+        // At least one layer per part, leaving one for every part after.
+        layer = previous + 1;
+        while (layer < end - (parts - s) && start[layer * per_layer] < target) ++layer;
+      } else {
+        while (layer < end && start[layer * per_layer] < target) ++layer;
+      }
+      bounds.push_back(layer);
       previous = layer;
     }
-    slab_first_cell.push_back(cells());
+    bounds.push_back(end);
+    return bounds;
   }
 
   // Cell of a lattice coordinate q in [0, extent): floor(q * count / extent),

@@ -152,6 +152,12 @@ public:
   virtual double wave_mode_amplitude() const = 0;
   // Largest relative energy change |E - E0| / scale seen at an energy check.
   virtual double energy_change_max() const = 0;
+  // This rank's share of the pair loop at the last sort (ranks.hpp): the
+  // particles of its cells and the candidate pairs it tests.
+  struct RankLoad {
+    std::int64_t particles = 0, pair_candidates = 0;
+  };
+  virtual RankLoad rank_load() const = 0;
   // The energy check now, as advance() and flip_momenta() run it: past the
   // tolerance, rewinds to the last good check and throws RunFailure. The
   // command line calls it at the end of a run, so a run shorter than

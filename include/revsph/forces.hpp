@@ -88,10 +88,18 @@ public:
     with_scene_kernel(state, [&](const auto& kernel_function) {
       DensitySummation<std::decay_t<decltype(kernel_function)>> term{kernel_function, state.particles.mass.view(),
                                                                     inverse_quantum, state.density_count.data()};
+      // The self term of this rank's particles; the sum over the ranks adds
+      // every share once.
+      const std::size_t first = state.grid.start[state.grid.rank_first_cell];
+      const std::size_t end = state.grid.start[state.grid.rank_end_cell];
 #pragma omp parallel for schedule(static)
-      for (std::size_t a = 0; a < count; ++a) term.self(static_cast<std::uint32_t>(a));
+      for (std::size_t a = 0; a < count; ++a) {
+        if (a >= first && a < end) term.self(static_cast<std::uint32_t>(a));
+        else state.density_count[a] = 0;
+      }
       for_each_pair(state.particles, state.grid, state.geometry, term);
     });
+    ranks::sum(state.density_count.data(), count);
   }
 
   // The impulse on fluid slot a along `axis` from the last evaluation.
@@ -129,6 +137,7 @@ private:
                                                 impulse_, failure};
       for_each_pair(particles, state.grid, state.geometry, term);
     });
+    if (ranks::distributed()) sum_over_ranks(state, failure, step);
     // Gravity: a constant impulse per particle, m g dt/2 rounded once (with
     // the well-balancing lift, a function of this particle's z and rho).
 #pragma omp parallel for schedule(static)
@@ -145,6 +154,25 @@ private:
         if (!Traits::from_real(particles.mass[a] * acceleration * impulse_scale, impulse) ||
             !Traits::add(impulse_[axis][a], impulse, impulse_[axis][a])) {
           failure.record(particles.id[a], "lattice overflow in the impulse");
+        }
+      }
+    }
+    failure.raise_if_failed(step);
+  }
+
+  // Each rank holds the impulses of its pairs: the sum over the ranks is
+  // every pair's, in integers. A failure any rank saw stops every rank.
+  void sum_over_ranks(State& state, FailureSlot& failure, long long step) {
+    const std::size_t count = state.size();
+    ranks::agree_on_failure(failure);
+    failure.raise_if_failed(step);
+    if constexpr (std::is_same_v<Number, std::int64_t> || std::is_same_v<Number, int128>) {
+      const Number overflowed = std::is_same_v<Number, std::int64_t> ? Number(ranks::overflowed_int64)
+                                                                      : Number(ranks::overflowed_int128());
+      for (int axis = 0; axis < Dim; ++axis) {
+        ranks::sum(impulse_[axis], count);
+        for (std::size_t a = 0; a < count; ++a) {
+          if (impulse_[axis][a] == overflowed) failure.record(state.particles.id[a], "lattice overflow in the impulse");
         }
       }
     }

@@ -8,6 +8,7 @@
 #include "revsph/lattice.hpp"
 #include "revsph/neighbour_loop.hpp"
 #include "revsph/particles.hpp"
+#include "revsph/ranks.hpp"
 
 #include <array>
 #include <cstddef>
@@ -94,7 +95,7 @@ struct LatticeState {
     grid.start[0] = 0;
     particles.permute(order, impulse_storage.get());
     if (continuity) ParticleSet<Dim, Number>::reorder(density_count, order, impulse_storage.get());
-    grid.plan_slabs(omp_get_max_threads());
+    grid.plan_slabs(omp_get_max_threads(), ranks::rank(), ranks::count());
   }
 
   // The slot of every id, written into the pressure factors' storage: valid

@@ -9,7 +9,8 @@
 // loop owns the threads, so terms never see them. Threads take slabs of
 // cell layers, even slabs then odd ones, so no two threads touch one
 // particle at once; sums are of integers, so the result does not depend on
-// the order or the thread count.
+// the order or the thread count. The slabs cover this rank's cells only
+// (cells.hpp): with several ranks each visits its share of the pairs.
 #pragma once
 
 #include "revsph/cells.hpp"
@@ -196,7 +197,7 @@ void for_each_pair(const ParticleSet<Dim, Number>& particles, const CellGrid<Dim
   const std::int64_t slabs = static_cast<std::int64_t>(grid.slab_first_cell.size()) - 1;
   const bool batched = detail::separations_convert_exactly(geometry);
   if (slabs <= 1) {
-    for (std::int64_t cell = 0; cell < grid.cells(); ++cell) {
+    for (std::int64_t cell = grid.slab_first_cell[0]; cell < grid.slab_first_cell[1]; ++cell) {
       detail::pairs_of_cell(particles, grid, geometry, cell, body, batched);
     }
     return;

@@ -34,6 +34,7 @@
 #include "revsph/kernels.hpp"
 #include "revsph/lattice_state.hpp"
 #include "revsph/neighbour_loop.hpp"
+#include "revsph/ranks.hpp"
 
 #include <omp.h>
 
@@ -41,6 +42,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -123,6 +125,12 @@ private:
     });
     pairs_.clear();
     for (const auto& list : per_thread_) pairs_.insert(pairs_.end(), list.begin(), list.end());
+    if (ranks::distributed()) {
+      // Each rank found the pairs of its cells; every rank applies all of them.
+      const std::vector<std::byte> all = ranks::gather_all_bytes(pairs_.data(), pairs_.size() * sizeof(Pair));
+      pairs_.resize(all.size() / sizeof(Pair));
+      std::memcpy(pairs_.data(), all.data(), all.size());
+    }
     std::sort(pairs_.begin(), pairs_.end(), [](const Pair& x, const Pair& y) {
       return x.id_low != y.id_low ? x.id_low < y.id_low : x.id_high < y.id_high;
     });

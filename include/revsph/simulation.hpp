@@ -56,6 +56,11 @@ public:
     return scene_.wave_mode.enabled ? wave_mode_amplitude_of(state_, scene_) : std::nan("");
   }
   double energy_change_max() const override { return energy_watch_.largest; }
+  RankLoad rank_load() const override {
+    const auto& grid = state_.grid;
+    return {static_cast<std::int64_t>(grid.start[grid.rank_end_cell] - grid.start[grid.rank_first_cell]),
+            grid.rank_pair_candidates()};
+  }
   void check_energy() override;
   std::pair<Vector3, Vector3> fluid_bounds() const override { return fluid_bounds_of(state_); }
   void save_reference() override { reference_.save(live_view()); }
@@ -145,6 +150,7 @@ private:
   double max_speed_seen_ = 0; // m/s
   EnergyWatch energy_watch_;
   double energy_floor_ = 0; // J, smallest scale the energy change is measured against
+  std::vector<std::int64_t> continuity_before_; // the counts before a continuity call, with several ranks
 };
 
 // ---------------------------------------------------------------------------
@@ -235,12 +241,24 @@ void Simulation<Dim, Number>::apply_continuity(double fraction, int sign) {
   std::array<const Number*, Dim> momentum;
   for (int axis = 0; axis < Dim; ++axis) momentum[axis] = state_.particles.momentum[axis].data();
   auto apply = [&](double scale) {
+    // With several ranks each adds its pairs' shares to zero counts; the
+    // sum over the ranks is then added to the counts held before.
+    const bool distributed = ranks::distributed();
+    if (distributed) {
+      continuity_before_.assign(state_.density_count.begin(), state_.density_count.end());
+      std::fill(state_.density_count.begin(), state_.density_count.end(), 0);
+    }
     forces_.with_scene_kernel(state_, [&](const auto& kernel) {
       ContinuityDensity<std::decay_t<decltype(kernel)>, Number, Dim> term{
           kernel, state_.particles.mass.view(), momentum, state_.particles.id.data(), state_.momentum_quantum, scale,
           state_.density_count.data(), failure_};
       for_each_pair(state_.particles, state_.grid, state_.geometry, term);
     });
+    if (distributed) {
+      ranks::sum(state_.density_count.data(), state_.density_count.size());
+      for (std::size_t a = 0; a < state_.density_count.size(); ++a) state_.density_count[a] += continuity_before_[a];
+      ranks::agree_on_failure(failure_);
+    }
   };
   const double scale = sign * fraction * dt_ / state_.density_quantum;
   apply(scale);
@@ -338,7 +356,12 @@ void Simulation<Dim, Number>::advance(long long steps, const ProgressCallback& p
     signed_steps_ += direction_;
     if (energy_watch_.due(steps_)) check_energy();
     if (progress && ((done + 1) % report_every == 0 || done + 1 == steps)) progress(done + 1);
-    if (stop_) return;
+    // A stop request reaches the ranks at different moments: they stop
+    // after the step in which any of them saw it.
+    if (ranks::any(stop_ != 0)) {
+      stop_ = 1;
+      return;
+    }
   }
 }
 

@@ -5,6 +5,7 @@
 #include "revsph/footprint.hpp"
 #include "revsph/io/snapshot.hpp"
 #include "revsph/json.hpp"
+#include "revsph/ranks.hpp"
 #include "run_context.hpp"
 #include "summaries.hpp"
 
@@ -15,6 +16,7 @@
 #include <map>
 #include <omp.h>
 #include <sys/resource.h>
+#include <unistd.h>
 
 namespace revsph::cli {
 
@@ -30,9 +32,10 @@ std::string join(const std::vector<std::string>& values) {
 void describe(const RunContext& context) {
   const Scene& scene = context.scene;
   const EngineInfo& info = context.engine->info();
-  std::printf("case %s (%s), %dD, %lld fluid + %lld wall particles, %d threads\n", scene.name.c_str(),
+  std::printf("case %s (%s), %dD, %lld fluid + %lld wall particles, %d threads%s\n", scene.name.c_str(),
               scene.source_path.c_str(), scene.dimension, static_cast<long long>(info.fluid_particles),
-              static_cast<long long>(info.wall_particles), context.threads);
+              static_cast<long long>(info.wall_particles), context.threads,
+              ranks::distributed() ? (" on each of " + std::to_string(ranks::count()) + " ranks").c_str() : "");
   std::printf("lattice %s: dq = 2^%d m, dp = 2^%d kg m/s; dt = %.6g s\n", width_name(info.lattice.width).c_str(),
               info.lattice.quanta.position_exponent, info.lattice.quanta.momentum_exponent, info.dt);
   if (context.restarted) std::printf("continuing from step %lld, t = %.6g s\n", context.engine->steps_done(), context.engine->time());
@@ -159,6 +162,22 @@ int failed(RunContext& context, const RunFailure& failure, bool json_output) {
   return exit_run_failed;
 }
 
+FILE* rank_errors = stderr; // this rank's own errors (a muted rank's terminal)
+
+// An error that may have hit this rank alone (the file system, memory):
+// with several ranks the others would wait for it forever, so the job stops.
+int local_error(int code, const std::string& text) {
+  if (ranks::distributed() && !ranks::root()) std::fprintf(rank_errors, "revsph: rank %d: %s\n", ranks::rank(), text.c_str());
+  else std::fprintf(stderr, "revsph: %s\n", text.c_str());
+  if (ranks::distributed()) {
+    std::fflush(nullptr);
+    ranks::abort(code);
+  }
+  return code;
+}
+
+// Scene errors and run failures are met by every rank alike (the same
+// input, the same bits): each rank returns the code, rank 0 prints.
 template <class Body>
 int guarded(Body&& body) {
   try {
@@ -171,15 +190,12 @@ int guarded(Body&& body) {
                  static_cast<long long>(failure.particle_id));
     return exit_run_failed;
   } catch (const std::runtime_error& error) {
-    std::fprintf(stderr, "revsph: error: %s\n", error.what());
-    return exit_run_failed;
+    return local_error(exit_run_failed, std::string("error: ") + error.what());
   } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "revsph: error: out of memory (an allocation failed; peak resident memory %s)\n",
-                 byte_text(static_cast<double>(peak_rss_bytes())).c_str());
-    return exit_run_failed;
+    return local_error(exit_run_failed, "error: out of memory (an allocation failed; peak resident memory " +
+                                            byte_text(static_cast<double>(peak_rss_bytes())) + ")");
   } catch (const std::length_error& error) {
-    std::fprintf(stderr, "revsph: error: out of memory (%s)\n", error.what());
-    return exit_run_failed;
+    return local_error(exit_run_failed, std::string("error: out of memory (") + error.what() + ")");
   }
 }
 
@@ -192,6 +208,14 @@ void print_outputs(const RunContext& context, const std::string& picture) {
 }
 
 } // namespace
+
+void mute_this_rank() {
+  const int copy = dup(STDERR_FILENO);
+  if (copy >= 0) {
+    if (FILE* kept = fdopen(copy, "w")) rank_errors = kept;
+  }
+  if (!std::freopen("/dev/null", "w", stdout) || !std::freopen("/dev/null", "w", stderr)) rank_errors = stderr;
+}
 
 int command_run(const CommonOptions& common, const RunOptions& options) {
   return guarded([&] {

@@ -34,6 +34,10 @@ struct RunOptions {
   double until = -1.0;   // s; -1: not given
 };
 
+// Ranks other than 0 print nothing: their stdout and stderr go to
+// /dev/null. An error only this rank met still reaches the terminal.
+void mute_this_rank();
+
 int command_run(const CommonOptions& common, const RunOptions& run);
 int command_roundtrip(const CommonOptions& common, const RunOptions& run);
 int command_info(const CommonOptions& common);

@@ -1,5 +1,6 @@
 // revsph: time-reversible SPH on an integer lattice.
 #include "commands.hpp"
+#include "revsph/ranks.hpp"
 
 #include <CLI/CLI.hpp>
 #include <cerrno>
@@ -49,8 +50,13 @@ const CLI::Validator not_empty(
 
 int main(int argc, char** argv) {
   using namespace revsph::cli;
+  // Under mpirun every rank runs the same command on the same data; rank 0
+  // alone prints and writes files (ranks.hpp).
+  revsph::ranks::start(&argc, &argv);
+  if (!revsph::ranks::root()) mute_this_rank();
   CLI::App app{"revsph: time-reversible smoothed particle hydrodynamics on an integer lattice"};
-  app.set_version_flag("--version", std::string(REVSPH_VERSION) + " (" + REVSPH_GIT_COMMIT + ")");
+  app.set_version_flag("--version", std::string(REVSPH_VERSION) + " (" + REVSPH_GIT_COMMIT + ")" +
+                                        (revsph::ranks::built_with_mpi() ? ", with MPI" : ""));
   app.require_subcommand(1);
 
   CommonOptions common;

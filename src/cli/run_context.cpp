@@ -2,6 +2,7 @@
 
 #include "revsph/footprint.hpp"
 #include "revsph/io/snapshot.hpp"
+#include "revsph/ranks.hpp"
 
 #include <csignal>
 #include <filesystem>
@@ -61,14 +62,22 @@ RunContext open_run_context(const CommonOptions& common, bool with_output) {
     }
   }
   std::string directory;
-  if (with_output && !common.no_output && context.scene.output_enabled) {
+  // Rank 0 writes the files (ranks.hpp).
+  if (with_output && !common.no_output && context.scene.output_enabled && ranks::root()) {
     if (!common.out.empty()) directory = common.out;
     else if (!context.scene.output_directory.empty()) directory = context.scene.output_directory;
     else if (context.restarted) directory = std::filesystem::path(common.restart).parent_path().string();
     else directory = "revsph-output/" + context.scene.name;
     if (directory.empty()) directory = ".";
   }
-  context.output = std::make_unique<RunOutput>(context.scene, directory, context.restarted ? &snapshot : nullptr);
+  // A folder rank 0 cannot use stops every rank.
+  try {
+    context.output = std::make_unique<RunOutput>(context.scene, directory, context.restarted ? &snapshot : nullptr);
+  } catch (const std::exception&) {
+    ranks::any(true);
+    throw;
+  }
+  if (ranks::any(false)) throw InputError("rank 0 could not open the output folder");
   return context;
 }
 

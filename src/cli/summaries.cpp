@@ -2,6 +2,9 @@
 
 #include "revsph/io/snapshot.hpp" // hex64
 #include "revsph/names.hpp"
+#include "revsph/ranks.hpp"
+
+#include <algorithm>
 
 #include <sys/resource.h>
 
@@ -12,6 +15,24 @@ long long peak_rss_bytes() {
   getrusage(RUSAGE_SELF, &usage);
   return static_cast<long long>(usage.ru_maxrss) * 1024;
 }
+
+namespace {
+
+// Every rank's share of the pair loop at the last sort, and the time it
+// spent communicating; a collective call (every rank builds the summary).
+void add_rank_json(JsonObject& json, const Engine& engine) {
+  const Engine::RankLoad load = engine.rank_load();
+  const std::vector<std::int64_t> particles = ranks::gather_all(load.particles);
+  const std::vector<std::int64_t> candidates = ranks::gather_all(load.pair_candidates);
+  const double communication = ranks::largest(ranks::communication_seconds());
+  json.add("rank_particles_min", static_cast<long long>(*std::min_element(particles.begin(), particles.end())))
+      .add("rank_particles_max", static_cast<long long>(*std::max_element(particles.begin(), particles.end())))
+      .add("rank_pair_candidates_min", static_cast<long long>(*std::min_element(candidates.begin(), candidates.end())))
+      .add("rank_pair_candidates_max", static_cast<long long>(*std::max_element(candidates.begin(), candidates.end())))
+      .add("communication_seconds_max", communication);
+}
+
+} // namespace
 
 void add_common_json(JsonObject& json, const RunContext& context) {
   const EngineInfo& info = context.engine->info();
@@ -31,7 +52,9 @@ void add_common_json(JsonObject& json, const RunContext& context) {
       .add("energy_tolerance", context.scene.energy_tolerance)
       .add("energy_check_every", context.scene.energy_check_every)
       .add("peak_rss_bytes", peak_rss_bytes())
-      .add("reversible", info.irreversible_terms.empty());
+      .add("reversible", info.irreversible_terms.empty())
+      .add("ranks", static_cast<long long>(ranks::count()));
+  if (ranks::distributed()) add_rank_json(json, *context.engine);
   const DissipationReport dissipation = context.engine->dissipation();
   if (dissipation.buffered) {
     json.add("buffer_bits_total", static_cast<long long>(dissipation.buffer_bits_total))

@@ -1,0 +1,60 @@
+// The ranks of an MPI run. Every rank holds the whole state and takes
+// every per-particle step; the pair loops are split between the ranks by
+// cell layers (each cell's pairs go to one rank), and what they add up is
+// summed over the ranks in integers. Integer sums do not depend on the
+// order or the split, so a run has the same bits for any rank count, as
+// for any thread count. Without MPI (or outside mpirun) there is one rank
+// and every call here is a no-op.
+#pragma once
+
+#include "revsph/failure.hpp"
+#include "revsph/lattice.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace revsph::ranks {
+
+// Joins the MPI job when the process was started by mpirun (its
+// environment says so); otherwise the program runs as one rank. Both
+// calls are idempotent; finish is also registered to run at exit.
+void start(int* argc, char*** argv);
+void finish();
+// Stops every rank with this exit code (after an error only some ranks saw).
+[[noreturn]] void abort(int code);
+
+int rank();
+int count();
+inline bool distributed() { return count() > 1; }
+inline bool root() { return rank() == 0; }
+// Whether this build can run as several ranks.
+bool built_with_mpi();
+
+// Element-wise sums over the ranks, in place. A sum that leaves the
+// 64-bit (128-bit) range is not wrapped: it comes back as the smallest
+// value of the type, which the callers report as an overflow (a true sum
+// of exactly that value is reported too).
+void sum(std::int64_t* values, std::size_t count);
+void sum(int128* values, std::size_t count);
+inline constexpr std::int64_t overflowed_int64 = INT64_MIN;
+inline int128 overflowed_int128() { return static_cast<int128>(static_cast<unsigned __int128>(1) << 127); }
+
+// Whether any rank says yes.
+bool any(bool value);
+// The largest value of a double over the ranks (diagnostics).
+double largest(double value);
+// Every rank's value, in rank order.
+std::vector<std::int64_t> gather_all(std::int64_t value);
+// The concatenation of every rank's bytes, in rank order.
+std::vector<std::byte> gather_all_bytes(const void* data, std::size_t bytes);
+
+// The failure every rank reports: the smallest particle id any rank
+// recorded, with the cause of the lowest rank that recorded it.
+void agree_on_failure(FailureSlot& failure);
+
+// Seconds this rank spent in the calls above (communication and waiting).
+double communication_seconds();
+
+} // namespace revsph::ranks

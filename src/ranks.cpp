@@ -1,0 +1,225 @@
+#include "revsph/ranks.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <stdexcept>
+#include <type_traits>
+#include <cstring>
+
+#ifdef REVSPH_WITH_MPI
+#include <mpi.h>
+#endif
+
+namespace revsph::ranks {
+
+namespace {
+
+int this_rank = 0;
+int rank_count = 1;
+double seconds_communicating = 0.0;
+
+#ifdef REVSPH_WITH_MPI
+bool joined = false;
+MPI_Datatype int128_type = MPI_DATATYPE_NULL;
+MPI_Op checked_sum_int64 = MPI_OP_NULL;
+MPI_Op checked_sum_int128 = MPI_OP_NULL;
+
+// Sums that saturate at the type's smallest value on overflow. A true sum
+// of exactly that value is reported as an overflow too: one value of 2^64
+// (2^128), whose negation, a flipped momentum, would overflow anyway.
+template <class Integer>
+void checked_sum(void* in, void* inout, int* length, MPI_Datatype*) {
+  const Integer poison = static_cast<Integer>(static_cast<std::make_unsigned_t<Integer>>(1) << (8 * sizeof(Integer) - 1));
+  for (int i = 0; i < *length; ++i) {
+    Integer a, b;
+    std::memcpy(&a, static_cast<const char*>(in) + i * sizeof(Integer), sizeof(Integer));
+    std::memcpy(&b, static_cast<char*>(inout) + i * sizeof(Integer), sizeof(Integer));
+    Integer result;
+    if (a == poison || b == poison || __builtin_add_overflow(a, b, &result)) result = poison;
+    std::memcpy(static_cast<char*>(inout) + i * sizeof(Integer), &result, sizeof(Integer));
+  }
+}
+
+// Times one collective call.
+template <class Call>
+void timed(Call&& call) {
+  const double started = MPI_Wtime();
+  call();
+  seconds_communicating += MPI_Wtime() - started;
+}
+
+// Large arrays go in pieces whose element counts fit an int.
+template <class Element, class Reduce>
+void in_pieces(Element* values, std::size_t count, Reduce&& reduce) {
+  constexpr std::size_t piece = std::size_t(1) << 28;
+  for (std::size_t first = 0; first < count; first += piece) {
+    reduce(values + first, static_cast<int>(std::min(piece, count - first)));
+  }
+}
+
+bool launched_by_mpirun() {
+  return std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMIX_RANK") || std::getenv("PMI_SIZE");
+}
+#endif
+
+} // namespace
+
+bool built_with_mpi() {
+#ifdef REVSPH_WITH_MPI
+  return true;
+#else
+  return false;
+#endif
+}
+
+void start(int* argc, char*** argv) {
+#ifdef REVSPH_WITH_MPI
+  if (joined || !launched_by_mpirun()) return;
+  int provided = 0;
+  // Only the main thread calls MPI (OpenMP threads never do).
+  MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
+  joined = true;
+  MPI_Comm_rank(MPI_COMM_WORLD, &this_rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &rank_count);
+  MPI_Type_contiguous(16, MPI_BYTE, &int128_type);
+  MPI_Type_commit(&int128_type);
+  MPI_Op_create(&checked_sum<std::int64_t>, 1, &checked_sum_int64);
+  MPI_Op_create(&checked_sum<int128>, 1, &checked_sum_int128);
+  std::atexit(finish);
+#else
+  (void)argc;
+  (void)argv;
+#endif
+}
+
+void finish() {
+#ifdef REVSPH_WITH_MPI
+  int finalized = 0;
+  MPI_Finalized(&finalized);
+  if (!joined || finalized) return;
+  MPI_Op_free(&checked_sum_int64);
+  MPI_Op_free(&checked_sum_int128);
+  MPI_Type_free(&int128_type);
+  MPI_Finalize();
+#endif
+}
+
+void abort(int code) {
+#ifdef REVSPH_WITH_MPI
+  if (joined && rank_count > 1) MPI_Abort(MPI_COMM_WORLD, code);
+#endif
+  std::exit(code);
+}
+
+int rank() { return this_rank; }
+int count() { return rank_count; }
+
+void sum(std::int64_t* values, std::size_t count) {
+#ifdef REVSPH_WITH_MPI
+  if (rank_count <= 1) return;
+  timed([&] {
+    in_pieces(values, count, [](std::int64_t* first, int n) {
+      MPI_Allreduce(MPI_IN_PLACE, first, n, MPI_INT64_T, checked_sum_int64, MPI_COMM_WORLD);
+    });
+  });
+#else
+  (void)values;
+  (void)count;
+#endif
+}
+
+void sum(int128* values, std::size_t count) {
+#ifdef REVSPH_WITH_MPI
+  if (rank_count <= 1) return;
+  timed([&] {
+    in_pieces(values, count, [](int128* first, int n) {
+      MPI_Allreduce(MPI_IN_PLACE, first, n, int128_type, checked_sum_int128, MPI_COMM_WORLD);
+    });
+  });
+#else
+  (void)values;
+  (void)count;
+#endif
+}
+
+bool any(bool value) {
+#ifdef REVSPH_WITH_MPI
+  if (rank_count <= 1) return value;
+  int local = value ? 1 : 0, result = 0;
+  timed([&] { MPI_Allreduce(&local, &result, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD); });
+  return result != 0;
+#else
+  return value;
+#endif
+}
+
+double largest(double value) {
+#ifdef REVSPH_WITH_MPI
+  if (rank_count <= 1) return value;
+  double result = value;
+  timed([&] { MPI_Allreduce(&value, &result, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD); });
+  return result;
+#else
+  return value;
+#endif
+}
+
+std::vector<std::int64_t> gather_all(std::int64_t value) {
+  std::vector<std::int64_t> values(static_cast<std::size_t>(rank_count), value);
+#ifdef REVSPH_WITH_MPI
+  if (rank_count > 1) {
+    timed([&] { MPI_Allgather(&value, 1, MPI_INT64_T, values.data(), 1, MPI_INT64_T, MPI_COMM_WORLD); });
+  }
+#endif
+  return values;
+}
+
+std::vector<std::byte> gather_all_bytes(const void* data, std::size_t bytes) {
+  std::vector<std::byte> all(bytes);
+  if (bytes > 0) std::memcpy(all.data(), data, bytes);
+#ifdef REVSPH_WITH_MPI
+  if (rank_count <= 1) return all;
+  const std::vector<std::int64_t> sizes = gather_all(static_cast<std::int64_t>(bytes));
+  std::vector<int> counts(sizes.size()), offsets(sizes.size());
+  std::int64_t total = 0;
+  for (std::size_t r = 0; r < sizes.size(); ++r) {
+    if (total + sizes[r] > INT32_MAX) throw std::runtime_error("rank exchange: more than 2 GiB of pairs in one gather");
+    offsets[r] = static_cast<int>(total);
+    counts[r] = static_cast<int>(sizes[r]);
+    total += sizes[r];
+  }
+  all.assign(static_cast<std::size_t>(total), std::byte{0});
+  timed([&] {
+    MPI_Allgatherv(data, static_cast<int>(bytes), MPI_BYTE, all.data(), counts.data(), offsets.data(), MPI_BYTE,
+                   MPI_COMM_WORLD);
+  });
+#endif
+  return all;
+}
+
+void agree_on_failure(FailureSlot& failure) {
+#ifdef REVSPH_WITH_MPI
+  if (rank_count <= 1) return;
+  const std::int64_t mine = failure.failed ? failure.particle_id : INT64_MAX;
+  std::int64_t smallest = mine;
+  timed([&] { MPI_Allreduce(&mine, &smallest, 1, MPI_INT64_T, MPI_MIN, MPI_COMM_WORLD); });
+  if (smallest == INT64_MAX) return;
+  const int candidate = mine == smallest ? this_rank : rank_count;
+  int teller = rank_count;
+  char cause[256] = {};
+  timed([&] {
+    MPI_Allreduce(&candidate, &teller, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    if (this_rank == teller) std::strncpy(cause, failure.cause.c_str(), sizeof cause - 1);
+    MPI_Bcast(cause, sizeof cause, MPI_CHAR, teller, MPI_COMM_WORLD);
+  });
+  failure.failed = true;
+  failure.particle_id = smallest;
+  failure.cause = cause;
+#else
+  (void)failure;
+#endif
+}
+
+double communication_seconds() { return seconds_communicating; }
+
+} // namespace revsph::ranks

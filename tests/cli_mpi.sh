@@ -1,0 +1,102 @@
+#!/usr/bin/env bash
+# Runs on several MPI ranks give the bits of one rank: the same state hash
+# after N steps for 1 to 4 ranks on a dam break (walls; with the pair
+# viscosity; with the continuity density), a random gas in 2D and 3D and a
+# small T-REX channel (terrain, flow, reversible sponge), exact roundtrips
+# at each rank count, a restart written on 3 ranks and continued on 2, and
+# the same failure step and particle on 1 and 3 ranks. The control: a
+# changed seed changes the hash at every rank count. Skipped (exit 77) when
+# the binary was built without MPI.
+. "$(dirname "$0")/cli_helpers.sh" "$@"
+
+if ! "$revsph" --version | grep -q "with MPI"; then
+  echo "SKIPPED: this revsph was built without MPI (configure with -DREVSPH_MPI=ON; tools/build.sh does)"
+  exit 77
+fi
+if ! command -v mpirun > /dev/null; then
+  echo "SKIPPED: revsph has MPI but mpirun is not installed (Debian: openmpi-bin)"
+  exit 77
+fi
+# The test machine may have fewer cores than ranks, and may run as root.
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+on_ranks() { # on_ranks K revsph-arguments...: the command on K ranks, one thread each
+  local k=$1
+  shift
+  timeout 300 mpirun -n "$k" "$revsph" "$@" --threads 1
+}
+hash_of() { # the state hash of a JSON summary, or a word no hash equals
+  python3 -c "import json,sys; print(json.loads(open('$1').read().strip().splitlines()[-1])['state_hash'])" 2> /dev/null ||
+    echo "no-hash-in-$1"
+}
+
+gas2d=("$cases/perturbed_box.toml" --set particles.spacing=0.015625 --steps 40)
+gas3d=("$cases/perturbed_box.toml" --set scene.dimension=3 --set "domain.size=[1.0,1.0,1.0]"
+       --set "domain.periodic=[true,true,true]" --set particles.spacing=0.0625 --set kernel.support=2.0 --steps 20)
+dam=("$cases/dam_break_coarse.toml" --steps 150)
+dam_viscous=("$cases/dam_break_coarse.toml" --set sph.viscosity=0.05 --steps 100)
+dam_continuity=("$cases/dam_break_coarse.toml" --set sph.density=\"continuity\" --steps 100)
+trex=("$cases/trex_reversible.toml" --set "domain.size=[40000.0, 26000.0]" --set particles.spacing=1000.0
+      --set terrain.crest=20000.0 --set terrain.half_width=4000.0 --set initial.relaxation_steps=200
+      --set lattice.position_resolution=1e-7)
+trex_steps=(--steps 40)
+
+trex_run=("${trex[@]}" "${trex_steps[@]}")
+for scene in gas2d gas3d dam dam_viscous dam_continuity trex_run; do
+  declare -n arguments=$scene
+  "$revsph" run "${arguments[@]}" --threads 1 --no-output --json > "$scene.alone.json" 2> "$scene.alone.err"
+  check "$scene: runs without mpirun" [ $? -eq 0 ]
+  alone=$(hash_of "$scene.alone.json")
+  for k in 1 2 3 4; do
+    on_ranks "$k" run "${arguments[@]}" --no-output --json > "$scene.$k.json" 2> "$scene.$k.err"
+    check "$scene on $k ranks: exit 0" [ $? -eq 0 ]
+    check "$scene on $k ranks: the state hash of one rank ($alone)" [ "$(hash_of "$scene.$k.json")" = "$alone" ]
+    on_ranks "$k" roundtrip "${arguments[@]}" --no-output > "$scene.$k.roundtrip" 2>&1
+    check "$scene on $k ranks: the roundtrip is exact" [ $? -eq 0 ]
+  done
+  check "$scene on 3 ranks: the summary counts 3 ranks" [ "$(field "$scene.3.json" ranks)" = "3" ]
+  unset -n arguments
+done
+check "gas2d on 3 ranks: every rank has particles" [ "$(field gas2d.3.json rank_particles_min)" -gt 0 ]
+
+# The control: another seed jitters the particles differently.
+for k in 1 2 3 4; do
+  on_ranks "$k" run "${gas2d[@]}" --set initial.seed=2 --no-output --json > seed2.$k.json 2> /dev/null
+  check "control: seed 2 on $k ranks differs from seed 1" [ "$(hash_of seed2.$k.json)" != "$(hash_of gas2d.1.json)" ]
+done
+
+# Restart: written on 3 ranks, continued on 2, equals the run on one.
+"$revsph" run "${trex_run[@]}" --threads 1 --no-output --json > whole.json 2> /dev/null
+on_ranks 3 run "${trex[@]}" --steps 20 --out first --json > first.json 2> first.err
+check "restart: the first half on 3 ranks writes its snapshot" [ -f first/trex_reversible_000000020.h5 ]
+on_ranks 2 run --restart first/trex_reversible_000000020.h5 --steps 20 --out first --json > second.json 2> second.err
+check "restart: continued on 2 ranks, exit 0" [ $? -eq 0 ]
+check "restart: 3 then 2 ranks give the hash of one rank uninterrupted" [ "$(hash_of second.json)" = "$(hash_of whole.json)" ]
+"$revsph" run "${trex_run[@]}" --threads 1 --out alone > /dev/null 2>&1
+check "restart: the last snapshot of 3 then 2 ranks has the integers of one rank's" \
+  "$revsph" diff first/trex_reversible_000000040.h5 alone/trex_reversible_000000040.h5
+
+# Failure: past the stability edge the energy check stops the run at the
+# same step and particle on 1 and 3 ranks; rank 0 keeps the last good state.
+past_edge=("$cases/perturbed_box.toml" --until 1.0 --set particles.spacing=0.03125 --set time.courant=0.6
+           --set time.check_stability=false --set output.enabled=true)
+on_ranks 1 run "${past_edge[@]}" --no-output --json > fail1.json 2> fail1.err
+code1=$?
+on_ranks 3 run "${past_edge[@]}" --out failed3 --json > fail3.json 2> fail3.err
+code3=$?
+check "failure: exit 3 on 1 and on 3 ranks" [ $code1 -eq 3 -a $code3 -eq 3 ]
+check "failure: the same step on 1 and 3 ranks" [ "$(field fail1.json failure_step)" = "$(field fail3.json failure_step)" ]
+check "failure: the same particle on 1 and 3 ranks" \
+  [ "$(field fail1.json failure_particle)" = "$(field fail3.json failure_particle)" ]
+check "failure: one line on stderr from 3 ranks" [ "$(grep -c '^revsph: run failed' fail3.err)" = "1" ]
+check "failure: the last good state written once" [ "$(ls failed3/*_failed.h5 | wc -l)" = "1" ]
+
+# Bad input: every rank refuses, rank 0 prints the one line, exit 2.
+on_ranks 3 run "$cases/dam_break_coarse.toml" --set time.courant=-1 --no-output > bad.out 2> bad.err
+check "bad input on 3 ranks: exit 2" [ $? -eq 2 ]
+check "bad input on 3 ranks: one error line" [ "$(grep -c '^revsph: error' bad.err)" = "1" ]
+on_ranks 2 run "${dam[@]}" --set lattice.width=\"double\" --no-output > float.out 2> float.err
+check "double on 2 ranks: refused (exit 2)" [ $? -eq 2 ]
+check "double on 2 ranks: the refusal names the widths" grep -q "int64 and int128" float.err
+
+[ $failures -eq 0 ] || { echo "$failures checks failed"; exit 1; }
+echo "all MPI checks passed"
