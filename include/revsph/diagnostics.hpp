@@ -162,6 +162,34 @@ struct LatticeView {
   const std::vector<InformationBuffer>& buffers_z() const { return z_buffers; }
 };
 
+// The live state as the parts of the state hash (state_hash_of_parts), in
+// id order: the values export_state writes into a record, read in place so
+// the hash needs no copy of the state.
+template <int Dim, class Number>
+struct LiveParts {
+  const LatticeState<Dim, Number>& state;
+  std::span<const std::uint32_t> slot;
+  Width lattice_width;
+  const Quanta& lattice_quanta;
+  long long signed_step_count;
+  int step_direction;
+  const ConveyorTable& walls;
+
+  static constexpr int dimension() { return Dim; }
+  Width width() const { return lattice_width; }
+  const Quanta& quanta() const { return lattice_quanta; }
+  long long signed_steps() const { return signed_step_count; }
+  int direction() const { return step_direction; }
+  std::size_t size() const { return slot.size(); }
+  std::int64_t id(std::size_t i) const { return state.particles.id[slot[i]]; }
+  std::uint8_t kind(std::size_t i) const { return static_cast<std::uint8_t>(state.particles.kind[slot[i]]); }
+  double mass(std::size_t i) const { return state.particles.mass[slot[i]]; }
+  double constant(std::size_t i) const { return state.particles.eos_constant[slot[i]]; }
+  bool density_is_state() const { return state.continuity; }
+  double density(std::size_t i) const { return state.density_of(slot[i]); }
+  const ConveyorTable& conveyor() const { return walls; }
+};
+
 template <int Dim, class Number>
 LatticeView<Dim, Number> view_of(LatticeState<Dim, Number>& state, const std::vector<InformationBuffer>& x_buffers,
                                  const std::vector<InformationBuffer>& z_buffers) {

@@ -39,7 +39,12 @@ public:
   void advance(long long steps, const ProgressCallback& progress) override;
   void flip_momenta() override;
   std::uint64_t state_hash() override {
-    return state_hash_of(export_state(), phase_space_hash(), dt_, scene_.canonical_text);
+    ensure_forces();
+    const std::uint64_t phase_space = phase_space_hash();
+    const LiveParts<Dim, Number> parts{state_,        state_.slots_by_id(), info_.lattice.width,
+                                       info_.lattice.quanta, signed_steps_, direction_,
+                                       atmosphere_.walls.calibration()};
+    return state_hash_of_parts(parts, phase_space, dt_, scene_.canonical_text);
   }
   std::uint64_t phase_space_hash() override { return phase_space_hash_of(live_view()); }
   LatticeArrays lattice_arrays() override;

@@ -176,30 +176,37 @@ inline std::uint64_t phase_space_hash(const StateRecord& record) {
 // decides the steps to come. Left out: the count of steps done in either
 // direction, the damped particle-steps and the energy check's reference,
 // which record the run's history and decide nothing of its trajectory.
-inline std::uint64_t state_hash_of(const StateRecord& record, std::uint64_t phase_space, double dt,
-                                   std::string_view canonical_scene) {
+// `parts` is a record (RecordParts) or the live state seen in id order,
+// with the same values either way: dimension(), width(), quanta(),
+// signed_steps(), direction(), size(), and per id id(id), kind(id), mass(id),
+// constant(id), density(id) (the continuity density when
+// density_is_state()), and conveyor().
+template <class Parts>
+std::uint64_t state_hash_of_parts(const Parts& parts, std::uint64_t phase_space, double dt,
+                                  std::string_view canonical_scene) {
   StateHash hash;
   hash.mix_text("revsph state hash 1");
   hash.mix_integer(static_cast<std::int64_t>(phase_space));
-  hash.mix_integer(record.dimension);
-  hash.mix_text(width_name(record.width));
-  hash.mix_integer(record.quanta.position_exponent);
-  hash.mix_integer(record.quanta.momentum_exponent);
+  hash.mix_integer(parts.dimension());
+  hash.mix_text(width_name(parts.width()));
+  hash.mix_integer(parts.quanta().position_exponent);
+  hash.mix_integer(parts.quanta().momentum_exponent);
   hash.mix(dt);
-  hash.mix_integer(record.signed_steps);
-  hash.mix_integer(record.direction);
-  hash.mix_integer(static_cast<std::int64_t>(record.size()));
-  for (std::size_t id = 0; id < record.size(); ++id) {
-    hash.mix_integer(record.id[id]);
-    hash.mix_integer(record.kind[id]);
-    hash.mix(record.mass[id]);
-    hash.mix(record.constant[id]);
+  hash.mix_integer(parts.signed_steps());
+  hash.mix_integer(parts.direction());
+  const std::size_t count = parts.size();
+  hash.mix_integer(static_cast<std::int64_t>(count));
+  for (std::size_t id = 0; id < count; ++id) {
+    hash.mix_integer(parts.id(id));
+    hash.mix_integer(parts.kind(id));
+    hash.mix(parts.mass(id));
+    hash.mix(parts.constant(id));
   }
-  hash.mix_integer(record.density_is_state);
-  if (record.density_is_state) {
-    for (double density : record.density) hash.mix(density);
+  hash.mix_integer(parts.density_is_state());
+  if (parts.density_is_state()) {
+    for (std::size_t id = 0; id < count; ++id) hash.mix(parts.density(id));
   }
-  const ConveyorTable& conveyor = record.conveyor;
+  const ConveyorTable& conveyor = parts.conveyor();
   hash.mix(conveyor.spacing);
   hash.mix_integer(static_cast<std::int64_t>(conveyor.columns));
   for (std::uint32_t row : conveyor.row_of) hash.mix_integer(row);
@@ -208,6 +215,29 @@ inline std::uint64_t state_hash_of(const StateRecord& record, std::uint64_t phas
   for (double constant : conveyor.constant) hash.mix(constant);
   hash.mix_text(canonical_scene);
   return hash.value();
+}
+
+// A StateRecord as the parts of the state hash.
+struct RecordParts {
+  const StateRecord& record;
+  int dimension() const { return record.dimension; }
+  Width width() const { return record.width; }
+  const Quanta& quanta() const { return record.quanta; }
+  long long signed_steps() const { return record.signed_steps; }
+  int direction() const { return record.direction; }
+  std::size_t size() const { return record.size(); }
+  std::int64_t id(std::size_t i) const { return record.id[i]; }
+  std::uint8_t kind(std::size_t id) const { return record.kind[id]; }
+  double mass(std::size_t id) const { return record.mass[id]; }
+  double constant(std::size_t id) const { return record.constant[id]; }
+  bool density_is_state() const { return record.density_is_state; }
+  double density(std::size_t id) const { return record.density[id]; }
+  const ConveyorTable& conveyor() const { return record.conveyor; }
+};
+
+inline std::uint64_t state_hash_of(const StateRecord& record, std::uint64_t phase_space, double dt,
+                                   std::string_view canonical_scene) {
+  return state_hash_of_parts(RecordParts{record}, phase_space, dt, canonical_scene);
 }
 
 } // namespace revsph
