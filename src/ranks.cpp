@@ -117,9 +117,19 @@ int count() { return rank_count; }
 void sum(std::int64_t* values, std::size_t count) {
 #ifdef REVSPH_WITH_MPI
   if (rank_count <= 1) return;
+  // When no rank holds a magnitude above 2^63 / ranks, no partial sum can
+  // overflow and MPI's own (faster) sum is exact; otherwise the checked one.
+  std::uint64_t largest = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::uint64_t magnitude = values[i] < 0 ? 0 - static_cast<std::uint64_t>(values[i]) : static_cast<std::uint64_t>(values[i]);
+    largest = std::max(largest, magnitude);
+  }
   timed([&] {
-    in_pieces(values, count, [](std::int64_t* first, int n) {
-      MPI_Allreduce(MPI_IN_PLACE, first, n, MPI_INT64_T, checked_sum_int64, MPI_COMM_WORLD);
+    std::uint64_t largest_anywhere = 0;
+    MPI_Allreduce(&largest, &largest_anywhere, 1, MPI_UINT64_T, MPI_MAX, MPI_COMM_WORLD);
+    const bool bounded = largest_anywhere < (std::uint64_t(1) << 63) / static_cast<std::uint64_t>(rank_count);
+    in_pieces(values, count, [&](std::int64_t* first, int n) {
+      MPI_Allreduce(MPI_IN_PLACE, first, n, MPI_INT64_T, bounded ? MPI_SUM : checked_sum_int64, MPI_COMM_WORLD);
     });
   });
 #else

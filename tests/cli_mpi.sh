@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # Runs on several MPI ranks give the bits of one rank: the same state hash
-# after N steps for 1 to 4 ranks on a dam break (walls; with the pair
-# viscosity; with the continuity density), a random gas in 2D and 3D and a
-# small T-REX channel (terrain, flow, reversible sponge), exact roundtrips
-# at each rank count, a restart written on 3 ranks and continued on 2, and
-# the same failure step and particle on 1 and 3 ranks. The control: a
-# changed seed changes the hash at every rank count. Skipped (exit 77) when
-# the binary was built without MPI.
+# after N steps for 1 to 4 ranks on a random gas in 2D and 3D, a
+# Taylor-Green vortex, a dam break (walls; with the pair viscosity; with
+# the continuity density) and a small T-REX channel (terrain, flow,
+# reversible sponge), exact roundtrips at each rank count, a restart
+# written on 3 ranks and continued on 2, the same failure step and
+# particle on 1 and 3 ranks, and the golden hashes of `revsph verify` on 3
+# ranks. The control: a changed seed changes the hash at every rank count.
+# Skipped (exit 77) when the binary was built without MPI.
 . "$(dirname "$0")/cli_helpers.sh" "$@"
 
 if ! "$revsph" --version | grep -q "with MPI"; then
@@ -32,6 +33,9 @@ hash_of() { # the state hash of a JSON summary, or a word no hash equals
 gas2d=("$cases/perturbed_box.toml" --set particles.spacing=0.015625 --steps 40)
 gas3d=("$cases/perturbed_box.toml" --set scene.dimension=3 --set "domain.size=[1.0,1.0,1.0]"
        --set "domain.periodic=[true,true,true]" --set particles.spacing=0.0625 --set kernel.support=2.0 --steps 20)
+# The vortex carries particles across the layers that split the pairs
+# between the ranks.
+vortex=("$cases/taylor_green.toml" --set particles.spacing=0.04 --steps 300)
 dam=("$cases/dam_break_coarse.toml" --steps 150)
 dam_viscous=("$cases/dam_break_coarse.toml" --set sph.viscosity=0.05 --steps 100)
 dam_continuity=("$cases/dam_break_coarse.toml" --set sph.density=\"continuity\" --steps 100)
@@ -41,7 +45,7 @@ trex=("$cases/trex_reversible.toml" --set "domain.size=[40000.0, 26000.0]" --set
 trex_steps=(--steps 40)
 
 trex_run=("${trex[@]}" "${trex_steps[@]}")
-for scene in gas2d gas3d dam dam_viscous dam_continuity trex_run; do
+for scene in gas2d gas3d vortex dam dam_viscous dam_continuity trex_run; do
   declare -n arguments=$scene
   "$revsph" run "${arguments[@]}" --threads 1 --no-output --json > "$scene.alone.json" 2> "$scene.alone.err"
   check "$scene: runs without mpirun" [ $? -eq 0 ]
@@ -97,6 +101,13 @@ check "bad input on 3 ranks: one error line" [ "$(grep -c '^revsph: error' bad.e
 on_ranks 2 run "${dam[@]}" --set lattice.width=\"double\" --no-output > float.out 2> float.err
 check "double on 2 ranks: refused (exit 2)" [ $? -eq 2 ]
 check "double on 2 ranks: the refusal names the widths" grep -q "int64 and int128" float.err
+
+# The golden hashes on 3 ranks: the canonical runs of the lattice widths
+# that run on several ranks give the bits recorded on one.
+on_ranks 3 verify --cases "$cases" --json > verify3.txt 2> verify3.err
+check "verify on 3 ranks: exit 0" [ $? -eq 0 ]
+check "verify on 3 ranks: every case run passes" [ "$(field verify3.txt all_pass)" = "True" ]
+check "verify on 3 ranks: most cases run" [ "$(field verify3.txt passed)" -ge 15 ]
 
 [ $failures -eq 0 ] || { echo "$failures checks failed"; exit 1; }
 echo "all MPI checks passed"

@@ -25,6 +25,10 @@ std::string one_line(const std::string& text);
 struct InputError : std::runtime_error {
   explicit InputError(const std::string& message) : std::runtime_error(one_line(message)) {}
 };
+// A scene that runs on one rank only (its lattice width), refused on several.
+struct SingleRankOnly : InputError {
+  using InputError::InputError;
+};
 
 struct FluidBlock {
   Vector3 lower{0, 0, 0};

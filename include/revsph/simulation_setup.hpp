@@ -16,7 +16,7 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
     : scene_(scene), dt_(scene.time_step()), forces_(scene, scene.time_step()) {
   if constexpr (!std::is_same_v<Number, std::int64_t> && !std::is_same_v<Number, int128>) {
     if (ranks::distributed()) {
-      throw InputError(scene.source_path + ": lattice.width = " + Traits::name + " runs on one rank only: with " +
+      throw SingleRankOnly(scene.source_path + ": lattice.width = " + Traits::name + " runs on one rank only: with " +
                        std::to_string(ranks::count()) + " ranks the widths are int64 and int128 (or auto), whose "
                        "integer sums over the ranks are exact");
     }

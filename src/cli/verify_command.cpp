@@ -3,6 +3,7 @@
 #include "commands.hpp"
 
 #include "revsph/json.hpp"
+#include "revsph/ranks.hpp"
 #include "revsph/verify.hpp"
 
 #include <chrono>
@@ -70,7 +71,7 @@ int command_verify(const std::string& cases_directory, int threads, bool json_ou
   if (threads > 0) omp_set_num_threads(threads);
   const auto golden = golden_lines(golden_hashes_text());
   const auto start = std::chrono::steady_clock::now();
-  std::vector<std::string> failed;
+  std::vector<std::string> failed, skipped;
   long long passed = 0;
   const auto cases = verify_cases(directory);
   std::printf("verify: %zu canonical runs against the golden hashes (%s, %s, %d threads)\n", cases.size(),
@@ -84,6 +85,11 @@ int command_verify(const std::string& cases_directory, int threads, bool json_ou
       got = run_verify_case(verify_case);
       if (expected.empty()) problem = "no golden value";
       else if (got != expected) problem = differing_fields(expected, got) + " differ";
+    } catch (const SingleRankOnly&) {
+      // Every rank skips it alike (its width runs on one rank only).
+      std::printf("skip %-36s (its lattice width runs on one rank only)\n", verify_case.name.c_str());
+      skipped.push_back(verify_case.name);
+      continue;
     } catch (const std::exception& error) {
       problem = error.what();
     }
@@ -96,13 +102,21 @@ int command_verify(const std::string& cases_directory, int threads, bool json_ou
     std::fflush(stdout);
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("verify: %lld of %zu pass in %.1f s%s\n", passed, cases.size(), seconds,
+  std::string ranks_text;
+  if (ranks::distributed()) {
+    ranks_text = " on " + std::to_string(ranks::count()) + " ranks (" + std::to_string(skipped.size()) +
+                 " cases of one-rank widths skipped)";
+  }
+  std::printf("verify: %lld of %zu pass in %.1f s%s%s\n", passed, cases.size() - skipped.size(), seconds,
+              ranks_text.c_str(),
               failed.empty() ? ": this build gives the recorded bits" : ": this build does NOT give the recorded bits");
   if (json_output) {
     JsonObject json;
-    json.add("cases", static_cast<long long>(cases.size()))
+    json.add("cases", static_cast<long long>(cases.size() - skipped.size()))
         .add("passed", passed)
         .add("failed", failed)
+        .add("skipped", skipped)
+        .add("ranks", static_cast<long long>(ranks::count()))
         .add("all_pass", failed.empty())
         .add("seconds", seconds)
         .add("compiler", compiler_name())
