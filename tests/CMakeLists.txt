@@ -81,3 +81,9 @@ if(MPFR_LIBRARY AND GMP_LIBRARY AND MPFR_INCLUDE_DIR)
 else()
   message(FATAL_ERROR "MPFR or GMP not found (Debian: libmpfr-dev, libgmp-dev; tools/install-deps.sh installs them): the math accuracy test needs them")
 endif()
+
+# The longest tests first (ctest -j starts higher costs first, also in a
+# fresh build with no timing history), so they run beside the short ones.
+set_tests_properties(verify_aarch64 PROPERTIES COST 1000)
+set_tests_properties(cli_mpi PROPERTIES COST 900)
+set_tests_properties(verify_clang PROPERTIES COST 800)
