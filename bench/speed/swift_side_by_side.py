@@ -72,12 +72,14 @@ Not held fixed (they are the two programs as they are):
   step estimate; revsph's perturbed_box has no viscosity;
 - SWIFT works in single precision (positions double), revsph in int64
   lattice integers with double arithmetic, or double;
-- the compilers' flags: SWIFT's configure picks its own optimisation and
-  vector flags (-O3, -ffast-math, -march=native, which on an AVX-512
-  machine means AVX-512 code; the script prints the CFLAGS each SWIFT build
-  reports in its timesteps header), revsph is built -O3
-  -ffp-contract=off without fast-math, its batched pair loop in a baseline
-  and an AVX2 form;
+- the compilers' flags: SWIFT's configure picks its own (-flto -O3
+  -ffast-math -funroll-loops, -march= its guess of the CPU, plus the highest
+  SIMD flag the CPU has: on the project's AMD EPYC, whose family it does not
+  know, -march=amdfam10 -mavx512vbmi, i.e. AVX-512 without FMA; the scalar
+  build gets the same flags and is auto-vectorised with them). The script
+  prints the CFLAGS each SWIFT build reports in its timesteps header.
+  revsph is built -O3 -ffp-contract=off without fast-math, its batched
+  pair loop in a baseline and an AVX2 form;
 - SWIFT's task-based threading and cell tree against revsph's OpenMP loops
   over a cell list.
 
