@@ -90,9 +90,10 @@ less than 5% busy (over 2 s); after it, it compares the machine's busy time
 processes took more than 5% of the cores is thrown away and run again (the
 count is in the JSON lines as `retries`, the load as `foreign_load`).
 
-Output: progress on stderr, then markdown tables of the medians (rates,
-spread, ratio revsph int64 / SWIFT hand-vectorised, peak memory, the
-neighbour counts), and the SWIFT builds' flags. Every run is appended as one
+Output: progress on stderr, then markdown tables of the medians (rates with
+their min-max, the ratio of the medians revsph int64 / SWIFT hand-vectorised
+and the spread of that ratio within the rounds, peak memory, the matched
+supports and neighbour counts), and the SWIFT builds' flags. Every run is appended as one
 JSON line to WORK/runs.jsonl; the tables are also written to WORK/table.md.
 """
 import argparse
@@ -399,6 +400,117 @@ def median(values):
     return statistics.median(values) if values else float("nan")
 
 
+def prepare_case(args, n, folder):
+    """revsph's step-0 snapshot at N neighbours, SWIFT's ICs and parameters, its support matched and checked."""
+    support = math.sqrt(n / math.pi)
+    state = revsph_snapshot(args.revsph, support, os.path.join(folder, "revsph-ic"))
+    particles = len(state["mass"])
+    spacing = 1.0 / math.sqrt(particles)
+    ics = os.path.join(folder, "ics.hdf5")
+    eta_nominal = support / KERNEL_GAMMA
+    write_swift_ics(ics, state, eta_nominal * spacing)
+    eta = [eta_nominal]
+
+    def writer(steps):
+        path = os.path.join(folder, f"swift_{steps}.yml")
+        write_swift_params(path, ics, state["dt"], steps, eta[0])
+        return path
+
+    def check():
+        return check_swift_support(args.swift_vec, writer, os.path.join(folder, "check"), args.threads,
+                                   particles, state["dt"], spacing, support)
+
+    result = check()
+    log(f"N={n}: X={support:.4f} dr, eta={eta[0]:.5f}: SWIFT mean H/R {result['mean_H_over_R']:.4f}, "
+        f"{result['neighbours']:.2f} inside H")
+    calibrated = abs(result["mean_H_over_R"] - 1.0) > 0.002
+    if calibrated:
+        eta[0] = eta_nominal / result["mean_H_over_R"]
+        result = check()
+        log(f"  eta -> {eta[0]:.5f}: SWIFT mean H/R {result['mean_H_over_R']:.4f}, "
+            f"{result['neighbours']:.2f} inside H")
+    return {"support": support, "eta": eta[0], "eta_nominal": eta_nominal, "calibrated": calibrated,
+            "dt": state["dt"], "particles": particles, "params": writer(args.steps), "check": result,
+            "revsph_neighbours": neighbour_counts(state["x"], support * spacing)}
+
+
+def run_round(args, r, cases, results, work, runs_path):
+    """One round: every neighbour count, every configuration, in the order of CONFIGS."""
+    for n, case in cases.items():
+        for config in CONFIGS:
+            if config.startswith("revsph"):
+                res = uncontended(lambda: run_revsph(args.revsph, case["support"], config.split("-")[1],
+                                                     args.steps, args.threads))
+            else:
+                binary = args.swift_vec if config == "swift-vec" else args.swift_scalar
+                res = uncontended(lambda: run_swift(binary, case["params"], os.path.join(work, f"n{n}", config),
+                                                    args.threads, case["particles"], args.steps, case["dt"]))
+            results[(n, config)].append(res)
+            with open(runs_path, "a") as f:
+                f.write(json.dumps({"kind": "run", "round": r, "neighbours": n, "config": config,
+                                    **{k: v for k, v in res.items() if k != "header"}}) + "\n")
+            log(f"round {r} N={n} {config}: {res['particle_steps_per_second'] / 1e6:.3f} M particle-steps/s, "
+                f"{res['peak_rss_bytes'] / 2**20:.0f} MiB"
+                + ("" if config.startswith("revsph") else
+                   f", all active {res['all_active']}, dt fixed {res['fixed_dt']}"))
+
+
+def report(args, cases, results, minutes):
+    """The markdown tables of medians, memory and the matching checks."""
+    neighbours = list(cases)
+    lines = [f"{args.rounds} rounds, {args.steps} steps, {args.threads} threads, "
+             f"{cases[neighbours[0]]['particles']} particles; medians (min-max) in M particle-steps/s", "",
+             "| neighbours (support X dr) | revsph int64 | revsph double | SWIFT hand-vec | SWIFT scalar | "
+             "revsph int64 / SWIFT hand-vec | revsph int64 / SWIFT scalar |",
+             "|---|---|---|---|---|---|---|"]
+    for n in neighbours:
+        cells = []
+        med = {}
+        for config in CONFIGS:
+            rates = [x["particle_steps_per_second"] / 1e6 for x in results[(n, config)]]
+            med[config] = median(rates)
+            cells.append(f"{med[config]:.2f} ({min(rates):.2f}-{max(rates):.2f})")
+        lines.append(f"| {n} ({cases[n]['support']:.3f}) | " + " | ".join(cells) +
+                     f" | **{med['revsph-int64'] / med['swift-vec']:.2f}** | {med['revsph-int64'] / med['swift-scalar']:.2f} |")
+    lines += ["", "Ratio revsph int64 / SWIFT hand-vec within each round (min-max): " +
+              ", ".join(f"N={n} " + "{:.2f}-{:.2f}".format(*minmax(
+                  [a["particle_steps_per_second"] / b["particle_steps_per_second"]
+                   for a, b in zip(results[(n, "revsph-int64")], results[(n, "swift-vec")])])) for n in neighbours)]
+    lines += ["", "Peak memory (maximum resident set size, median, MiB):", "",
+              "| neighbours | revsph int64 | revsph double | SWIFT hand-vec | SWIFT scalar |", "|---|---|---|---|---|"]
+    for n in neighbours:
+        cells = [f"{median([x['peak_rss_bytes'] for x in results[(n, c)]]) / 2**20:.0f}" for c in CONFIGS]
+        lines.append(f"| {n} | " + " | ".join(cells) + " |")
+    lines += ["", "Matched supports and checks:", "",
+              "| neighbours | dt | revsph R/dr | particles inside R (revsph) | SWIFT eta | SWIFT mean H/R (min-max) | "
+              "particles inside H (SWIFT) | SWIFT runs all active, dt fixed |", "|---|---|---|---|---|---|---|---|"]
+    for n in neighbours:
+        case = cases[n]
+        swift_runs = results[(n, "swift-vec")] + results[(n, "swift-scalar")]
+        ok = sum(1 for x in swift_runs if x["all_active"] and x["fixed_dt"])
+        c = case["check"]
+        lines.append(f"| {n} | {case['dt']:.4e} | {case['support']:.4f} | {case['revsph_neighbours']:.2f} | "
+                     f"{case['eta']:.5f}{' (calibrated)' if case['calibrated'] else ''} | "
+                     f"{c['mean_H_over_R']:.4f} ({c['min_H_over_R']:.3f}-{c['max_H_over_R']:.3f}) | "
+                     f"{c['neighbours']:.2f} | {ok} of {len(swift_runs)} |")
+    lines.append("")
+    for config in ("swift-vec", "swift-scalar"):
+        header = results[(neighbours[0], config)][0]["header"]
+        lines.append(f"- {config}: CFLAGS `{header.get('CFLAGS', '?')}`; configure `{header.get('Config', '?')}`")
+    lines.append("- setup excluded; SWIFT set-up (step 0) median "
+                 + ", ".join(f"N={n} {median([x['setup_seconds'] for x in results[(n, 'swift-vec')]]):.2f} s"
+                             for n in neighbours))
+    all_runs = [x for runs in results.values() for x in runs]
+    lines.append(f"- runs run again for other processes' load: {sum(x['retries'] for x in all_runs)}; "
+                 f"largest load of others during a kept run: {max(x['foreign_load'] for x in all_runs):.1%} of the cores")
+    lines.append(f"- wall time of the script: {minutes:.1f} min")
+    return "\n".join(lines)
+
+
+def minmax(values):
+    return min(values), max(values)
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--swift-vec", required=True, help="SWIFT binary with hand-vectorised kernels (FOLDER/swift)")
@@ -414,7 +526,8 @@ def main():
     args = p.parse_args()
     if args.steps < 2 or args.steps & (args.steps - 1):
         raise SystemExit("--steps must be a power of 2 (SWIFT's time line then holds dt exactly)")
-    neighbours = [int(n) for n in args.neighbours.split(",")]
+    if args.rounds < 1:
+        raise SystemExit("--rounds must be at least 1")
     work = os.path.abspath(args.work)
     os.makedirs(work, exist_ok=True)
     runs_path = os.path.join(work, "runs.jsonl")
@@ -426,115 +539,19 @@ def main():
             with lock:
                 build_swift(binary, args.swift_source, hand_vec)
 
-    # Preparation: revsph's step-0 snapshots, SWIFT's ICs and parameters, the support check.
     cases = {}
     with lock:
-        for n in neighbours:
-            support = math.sqrt(n / math.pi)
-            folder = os.path.join(work, f"n{n}")
-            state = revsph_snapshot(args.revsph, support, os.path.join(folder, "revsph-ic"))
-            particles = len(state["mass"])
-            spacing = 1.0 / math.sqrt(particles)
-            ics = os.path.join(folder, "ics.hdf5")
-            eta = support / KERNEL_GAMMA
-            write_swift_ics(ics, state, eta * spacing)
-
-            eta_ref = [eta]
-
-            def writer(steps, eta_ref=eta_ref, folder=folder, ics=ics, dt=state["dt"]):
-                path = os.path.join(folder, f"swift_{steps}.yml")
-                write_swift_params(path, ics, dt, steps, eta_ref[0])
-                return path
-
-            check = check_swift_support(args.swift_vec, writer, os.path.join(folder, "check"), args.threads,
-                                        particles, state["dt"], spacing, support)
-            log(f"N={n}: X={support:.4f} dr, eta={eta:.5f}: SWIFT mean H/R {check['mean_H_over_R']:.4f}, "
-                f"{check['neighbours']:.2f} inside H")
-            calibrated = False
-            if abs(check["mean_H_over_R"] - 1.0) > 0.002:
-                eta_ref[0] = eta / check["mean_H_over_R"]
-                check = check_swift_support(args.swift_vec, writer, os.path.join(folder, "check"), args.threads,
-                                            particles, state["dt"], spacing, support)
-                calibrated = True
-                log(f"  eta -> {eta_ref[0]:.5f}: SWIFT mean H/R {check['mean_H_over_R']:.4f}, "
-                    f"{check['neighbours']:.2f} inside H")
-            revsph_count = neighbour_counts(state["x"], support * spacing)
-            cases[n] = {"support": support, "eta": eta_ref[0], "eta_nominal": eta, "calibrated": calibrated,
-                        "dt": state["dt"], "particles": particles, "params": writer(args.steps),
-                        "check": check, "revsph_neighbours": revsph_count}
+        for n in (int(n) for n in args.neighbours.split(",")):
+            cases[n] = prepare_case(args, n, os.path.join(work, f"n{n}"))
             with open(runs_path, "a") as f:
-                f.write(json.dumps({"kind": "case", "neighbours": n, **{k: v for k, v in cases[n].items()}}) + "\n")
+                f.write(json.dumps({"kind": "case", "neighbours": n, **cases[n]}) + "\n")
 
-    results = {(n, c): [] for n in neighbours for c in CONFIGS}
+    results = {(n, c): [] for n in cases for c in CONFIGS}
     for r in range(1, args.rounds + 1):
         with lock:
-            for n in neighbours:
-                case = cases[n]
-                for config in CONFIGS:
-                    if config.startswith("revsph"):
-                        res = uncontended(lambda: run_revsph(args.revsph, case["support"], config.split("-")[1],
-                                                             args.steps, args.threads))
-                    else:
-                        binary = args.swift_vec if config == "swift-vec" else args.swift_scalar
-                        res = uncontended(lambda: run_swift(binary, case["params"], os.path.join(work, f"n{n}", config),
-                                                            args.threads, case["particles"], args.steps, case["dt"]))
-                    results[(n, config)].append(res)
-                    with open(runs_path, "a") as f:
-                        f.write(json.dumps({"kind": "run", "round": r, "neighbours": n, "config": config,
-                                            **{k: v for k, v in res.items() if k != "header"}}) + "\n")
-                    log(f"round {r} N={n} {config}: {res['particle_steps_per_second'] / 1e6:.3f} M particle-steps/s, "
-                        f"{res['peak_rss_bytes'] / 2**20:.0f} MiB"
-                        + ("" if config.startswith("revsph") else
-                           f", all active {res['all_active']}, dt fixed {res['fixed_dt']}"))
+            run_round(args, r, cases, results, work, runs_path)
 
-    lines = []
-    lines.append(f"{args.rounds} rounds, {args.steps} steps, {args.threads} threads, "
-                 f"{cases[neighbours[0]]['particles']} particles; medians (min-max) in M particle-steps/s")
-    lines.append("")
-    lines.append("| neighbours (support X dr) | revsph int64 | revsph double | SWIFT hand-vec | SWIFT scalar | "
-                 "revsph int64 / SWIFT hand-vec | revsph int64 / SWIFT scalar |")
-    lines.append("|---|---|---|---|---|---|---|")
-    for n in neighbours:
-        cells = []
-        med = {}
-        for config in CONFIGS:
-            rates = [x["particle_steps_per_second"] / 1e6 for x in results[(n, config)]]
-            med[config] = median(rates)
-            cells.append(f"{med[config]:.2f} ({min(rates):.2f}-{max(rates):.2f})")
-        lines.append(f"| {n} ({cases[n]['support']:.3f}) | " + " | ".join(cells) +
-                     f" | **{med['revsph-int64'] / med['swift-vec']:.2f}** | {med['revsph-int64'] / med['swift-scalar']:.2f} |")
-    lines.append("")
-    lines.append("Peak memory (maximum resident set size, median, MiB):")
-    lines.append("")
-    lines.append("| neighbours | revsph int64 | revsph double | SWIFT hand-vec | SWIFT scalar |")
-    lines.append("|---|---|---|---|---|")
-    for n in neighbours:
-        cells = [f"{median([x['peak_rss_bytes'] for x in results[(n, c)]]) / 2**20:.0f}" for c in CONFIGS]
-        lines.append(f"| {n} | " + " | ".join(cells) + " |")
-    lines.append("")
-    lines.append("Matched supports and checks:")
-    lines.append("")
-    lines.append("| neighbours | dt | revsph R/dr | particles inside R (revsph) | SWIFT eta | SWIFT mean H/R (min-max) | "
-                 "particles inside H (SWIFT) | SWIFT runs all active, dt fixed |")
-    lines.append("|---|---|---|---|---|---|---|---|")
-    for n in neighbours:
-        case = cases[n]
-        swift_runs = results[(n, "swift-vec")] + results[(n, "swift-scalar")]
-        ok = sum(1 for x in swift_runs if x["all_active"] and x["fixed_dt"])
-        c = case["check"]
-        lines.append(f"| {n} | {case['dt']:.4e} | {case['support']:.4f} | {case['revsph_neighbours']:.2f} | "
-                     f"{case['eta']:.5f}{' (calibrated)' if case['calibrated'] else ''} | "
-                     f"{c['mean_H_over_R']:.4f} ({c['min_H_over_R']:.3f}-{c['max_H_over_R']:.3f}) | "
-                     f"{c['neighbours']:.2f} | {ok} of {len(swift_runs)} |")
-    lines.append("")
-    for config in ("swift-vec", "swift-scalar"):
-        header = results[(neighbours[0], config)][0]["header"] if results[(neighbours[0], config)] else {}
-        lines.append(f"- {config}: CFLAGS `{header.get('CFLAGS', '?')}`; configure `{header.get('Config', '?')}`")
-    lines.append(f"- setup excluded; SWIFT set-up (step 0) median "
-                 + ", ".join(f"N={n} {median([x['setup_seconds'] for x in results[(n, 'swift-vec')]]):.2f} s"
-                             for n in neighbours))
-    lines.append(f"- wall time of the script: {(time.time() - started) / 60:.1f} min")
-    text = "\n".join(lines)
+    text = report(args, cases, results, (time.time() - started) / 60)
     with open(os.path.join(work, "table.md"), "w") as f:
         f.write(text + "\n")
     print(text)
