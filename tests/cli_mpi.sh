@@ -79,6 +79,27 @@ check "restart: 3 then 2 ranks give the hash of one rank uninterrupted" [ "$(has
 check "restart: the last snapshot of 3 then 2 ranks has the integers of one rank's" \
   "$revsph" diff first/trex_reversible_000000040.h5 alone/trex_reversible_000000040.h5
 
+# SIGTERM to mpirun (which passes it to the ranks): the ranks agree on
+# the step to stop after, rank 0 writes the checkpoint, and a resume on
+# another rank count gives the hash of the run uninterrupted.
+# (mpirun itself, not under timeout, which would signal the ranks too)
+mpirun -n 2 "$revsph" run "$cases/dam_break_coarse.toml" --steps 100000 --threads 1 --out stopped > stopped.out 2> stopped.err &
+runner=$!
+sleep 5
+kill -TERM $runner
+wait $runner
+checkpoint=$(ls stopped/*_checkpoint.h5 2> /dev/null | head -1)
+check "SIGTERM to mpirun: rank 0 writes one checkpoint" [ "$(ls stopped/*_checkpoint.h5 2> /dev/null | wc -l)" = "1" ]
+check "SIGTERM to mpirun: one interrupted line" [ "$(grep -c '^revsph: interrupted by' stopped.err)" = "1" ]
+if [ -n "$checkpoint" ]; then
+  stopped_at=$(basename "$checkpoint" | sed -E 's/.*_0*([0-9]+)_checkpoint.h5/\1/')
+  on_ranks 3 run --restart "$checkpoint" --steps 200 --no-output --json > resumed.json 2> resumed.err
+  "$revsph" run "$cases/dam_break_coarse.toml" --steps $((stopped_at + 200)) --threads 1 --no-output --json \
+    > uninterrupted.json 2> /dev/null
+  check "SIGTERM to mpirun: resumed on 3 ranks, the hash of one rank uninterrupted (step $stopped_at + 200)" \
+    [ "$(hash_of resumed.json)" = "$(hash_of uninterrupted.json)" ]
+fi
+
 # Failure: past the stability edge the energy check stops the run at the
 # same step and particle on 1 and 3 ranks; rank 0 keeps the last good state.
 past_edge=("$cases/perturbed_box.toml" --until 1.0 --set particles.spacing=0.03125 --set time.courant=0.6
