@@ -29,7 +29,7 @@ MPI_Op checked_sum_int128 = MPI_OP_NULL;
 // (2^128), whose negation, a flipped momentum, would overflow anyway.
 template <class Integer>
 void checked_sum(void* in, void* inout, int* length, MPI_Datatype*) {
-  const Integer poison = static_cast<Integer>(static_cast<std::make_unsigned_t<Integer>>(1) << (8 * sizeof(Integer) - 1));
+  const Integer poison = overflowed<Integer>();
   for (int i = 0; i < *length; ++i) {
     Integer a, b;
     std::memcpy(&a, static_cast<const char*>(in) + i * sizeof(Integer), sizeof(Integer));

@@ -167,12 +167,12 @@ private:
     ranks::agree_on_failure(failure);
     failure.raise_if_failed(step);
     if constexpr (std::is_same_v<Number, std::int64_t> || std::is_same_v<Number, int128>) {
-      const Number overflowed = std::is_same_v<Number, std::int64_t> ? Number(ranks::overflowed_int64)
-                                                                      : Number(ranks::overflowed_int128());
       for (int axis = 0; axis < Dim; ++axis) {
         ranks::sum(impulse_[axis], count);
         for (std::size_t a = 0; a < count; ++a) {
-          if (impulse_[axis][a] == overflowed) failure.record(state.particles.id[a], "lattice overflow in the impulse");
+          if (impulse_[axis][a] == ranks::overflowed<Number>()) {
+            failure.record(state.particles.id[a], "lattice overflow in the impulse");
+          }
         }
       }
     }

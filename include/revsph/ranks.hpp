@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace revsph::ranks {
@@ -38,8 +39,10 @@ bool built_with_mpi();
 // of exactly that value is reported too).
 void sum(std::int64_t* values, std::size_t count);
 void sum(int128* values, std::size_t count);
-inline constexpr std::int64_t overflowed_int64 = INT64_MIN;
-inline int128 overflowed_int128() { return static_cast<int128>(static_cast<unsigned __int128>(1) << 127); }
+template <class Integer>
+constexpr Integer overflowed() {
+  return static_cast<Integer>(static_cast<std::make_unsigned_t<Integer>>(1) << (8 * sizeof(Integer) - 1));
+}
 
 // Whether any rank says yes.
 bool any(bool value);

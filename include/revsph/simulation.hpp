@@ -155,7 +155,6 @@ private:
   double max_speed_seen_ = 0; // m/s
   EnergyWatch energy_watch_;
   double energy_floor_ = 0; // J, smallest scale the energy change is measured against
-  std::vector<std::int64_t> continuity_before_; // the counts before a continuity call, with several ranks
 };
 
 // ---------------------------------------------------------------------------
@@ -246,13 +245,10 @@ void Simulation<Dim, Number>::apply_continuity(double fraction, int sign) {
   std::array<const Number*, Dim> momentum;
   for (int axis = 0; axis < Dim; ++axis) momentum[axis] = state_.particles.momentum[axis].data();
   auto apply = [&](double scale) {
-    // With several ranks each adds its pairs' shares to zero counts; the
-    // sum over the ranks is then added to the counts held before.
+    // With several ranks, rank 0 keeps the counts and the others start
+    // from zero: the sum over the ranks is the counts plus every pair's share.
     const bool distributed = ranks::distributed();
-    if (distributed) {
-      continuity_before_.assign(state_.density_count.begin(), state_.density_count.end());
-      std::fill(state_.density_count.begin(), state_.density_count.end(), 0);
-    }
+    if (distributed && !ranks::root()) std::fill(state_.density_count.begin(), state_.density_count.end(), 0);
     forces_.with_scene_kernel(state_, [&](const auto& kernel) {
       ContinuityDensity<std::decay_t<decltype(kernel)>, Number, Dim> term{
           kernel, state_.particles.mass.view(), momentum, state_.particles.id.data(), state_.momentum_quantum, scale,
@@ -261,7 +257,6 @@ void Simulation<Dim, Number>::apply_continuity(double fraction, int sign) {
     });
     if (distributed) {
       ranks::sum(state_.density_count.data(), state_.density_count.size());
-      for (std::size_t a = 0; a < state_.density_count.size(); ++a) state_.density_count[a] += continuity_before_[a];
       ranks::agree_on_failure(failure_);
     }
   };
