@@ -116,19 +116,20 @@ struct CellGrid {
 
   // Splits this rank's layers into 2 * threads slabs of about equal
   // particle counts; one slab (no threading) when there are too few layers.
+  // Called at every sort: the vectors keep their capacity.
   void plan_slabs(int threads, int rank = 0, int ranks = 1) {
     const std::int64_t per_layer = cells_per_layer();
-    const std::vector<std::int64_t> by_rank = split_layers(0, count[Dim - 1], ranks);
-    const std::int64_t first = by_rank[rank], end = by_rank[rank + 1];
+    split_layers(0, count[Dim - 1], ranks, rank_layers_);
+    const std::int64_t first = rank_layers_[rank], end = rank_layers_[rank + 1];
     rank_first_cell = first * per_layer;
     rank_end_cell = end * per_layer;
     const std::int64_t slabs = 2 * static_cast<std::int64_t>(threads);
-    slab_first_cell.clear();
     if (threads <= 1 || end - first < slabs) {
-      slab_first_cell = {rank_first_cell, rank_end_cell};
+      slab_first_cell.assign({rank_first_cell, rank_end_cell});
       return;
     }
-    for (std::int64_t layer : split_layers(first, end, slabs)) slab_first_cell.push_back(layer * per_layer);
+    split_layers(first, end, slabs, slab_first_cell);
+    for (std::int64_t& boundary : slab_first_cell) boundary *= per_layer;
   }
 
   // The candidate pairs the loop tests on this rank: each particle of its
@@ -147,14 +148,16 @@ struct CellGrid {
     return total;
   }
 
-  // Layer boundaries (parts + 1 of them) splitting layers [first, end) into
-  // parts of about equal particle counts: each part at least one layer when
-  // there are as many layers as parts, else some parts are empty.
-  std::vector<std::int64_t> split_layers(std::int64_t first, std::int64_t end, std::int64_t parts) const {
+  // Layer boundaries (parts + 1 of them, into `bounds`) splitting layers
+  // [first, end) into parts of about equal particle counts: each part at
+  // least one layer when there are as many layers as parts, else some
+  // parts are empty.
+  void split_layers(std::int64_t first, std::int64_t end, std::int64_t parts, std::vector<std::int64_t>& bounds) const {
     const std::int64_t per_layer = cells_per_layer();
     const double low = start[first * per_layer];
     const double total = start[end * per_layer] - low;
-    std::vector<std::int64_t> bounds{first};
+    bounds.clear();
+    bounds.push_back(first);
     std::int64_t previous = first;
     for (std::int64_t s = 1; s < parts; ++s) {
       const double target = low + total * static_cast<double>(s) / static_cast<double>(parts);
@@ -170,8 +173,9 @@ struct CellGrid {
       previous = layer;
     }
     bounds.push_back(end);
-    return bounds;
   }
+
+  std::vector<std::int64_t> rank_layers_; // the ranks' layer boundaries, ranks + 1
 
   // Cell of a lattice coordinate q in [0, extent): floor(q * count / extent),
   // exact in 128-bit integers.
