@@ -42,7 +42,8 @@ struct Geometry {
   }
 };
 
-// Pairs (a, b_k) within the support, in the order found: b ascending. The
+// Pairs (a, b_k) within the support, in the order found (a's own cell,
+// then the forward runs, b ascending in each). The
 // separations and squared distances are the bits the one-pair loop
 // computes; the batch only groups the pairs so a term can evaluate them
 // lane by lane.
@@ -103,17 +104,17 @@ template <class Body, int Dim>
 #define REVSPH_VECTOR_CLONES
 #endif
 
-// The pairs of a with b in [first, end) on the int64 lattice, found in
-// chunks: separations and distances for a whole chunk at once (vectorised),
-// then the ones inside the support packed into a batch without branches.
-// Per pair the operations are those of the one-pair loop below, so the
-// bits are the same.
+// The candidates b in [first, end) of a on the int64 lattice, in chunks:
+// separations and distances for a whole chunk at once (vectorised), then
+// the ones inside the support appended to `batch` without branches. The
+// batch goes to the body when the next chunk might not fit. Per pair the
+// operations are those of the one-pair loop below, so the bits are the same.
 template <int Dim, class Position, class Body>
-REVSPH_VECTOR_CLONES inline void batched_pairs_with(const ParticleSet<Dim, std::int64_t>& particles,
-                               const Geometry<Dim, std::int64_t>& geometry, const Position& qa, std::uint32_t a,
-                               std::uint32_t first, std::uint32_t end, Body& body) {
-  constexpr int chunk = PairBatch<Dim>::capacity;
-  PairBatch<Dim> batch;
+[[gnu::always_inline]] inline void append_pairs_with(const ParticleSet<Dim, std::int64_t>& particles,
+                                                     const Geometry<Dim, std::int64_t>& geometry, const Position& qa,
+                                                     std::uint32_t a, std::uint32_t first, std::uint32_t end,
+                                                     PairBatch<Dim>& batch, Body& body) {
+  constexpr int chunk = PairBatch<Dim>::capacity / 2;
   alignas(64) double dx[Dim][chunk];
   alignas(64) double r2[chunk];
   const double quantum = geometry.position_quantum;
@@ -130,7 +131,11 @@ REVSPH_VECTOR_CLONES inline void batched_pairs_with(const ParticleSet<Dim, std::
       for (int axis = 1; axis < Dim; ++axis) sum += dx[axis][j] * dx[axis][j];
       r2[j] = sum;
     }
-    int hits = 0;
+    if (batch.size + n > PairBatch<Dim>::capacity) {
+      deliver(body, a, batch);
+      batch.size = 0;
+    }
+    int hits = batch.size;
     for (int j = 0; j < n; ++j) {
       batch.b[hits] = base + static_cast<std::uint32_t>(j);
       for (int axis = 0; axis < Dim; ++axis) batch.dx[axis][hits] = dx[axis][j];
@@ -138,20 +143,41 @@ REVSPH_VECTOR_CLONES inline void batched_pairs_with(const ParticleSet<Dim, std::
       hits += r2[j] < support_squared;
     }
     batch.size = hits;
-    if (hits > 0) deliver(body, a, batch);
+  }
+}
+
+// All pairs with a in `cell` on the int64 lattice (see pairs_of_cell), a's
+// pairs from its own cell and every forward run gathered into one batch.
+template <int Dim, class Body>
+REVSPH_VECTOR_CLONES inline void batched_pairs_of_cell(const ParticleSet<Dim, std::int64_t>& particles,
+                                                       const CellGrid<Dim>& grid,
+                                                       const Geometry<Dim, std::int64_t>& geometry, std::int64_t cell,
+                                                       Body& body) {
+  const auto* runs = grid.runs.data() + cell * CellGrid<Dim>::forward;
+  const int run_count = grid.run_count[cell];
+  const std::uint32_t cell_end = grid.start[cell + 1];
+  PairBatch<Dim> batch;
+  for (std::uint32_t a = grid.start[cell]; a < cell_end; ++a) {
+    std::array<std::int64_t, Dim> qa;
+    for (int axis = 0; axis < Dim; ++axis) qa[axis] = particles.position[axis][a];
+    batch.size = 0;
+    append_pairs_with(particles, geometry, qa, a, a + 1, cell_end, batch, body);
+    for (int k = 0; k < run_count; ++k) {
+      std::array<std::int64_t, Dim> shifted = qa;
+      for (int axis = 0; axis < Dim; ++axis) {
+        if (runs[k].wrap[axis] > 0) shifted[axis] -= geometry.extent[axis];
+        else if (runs[k].wrap[axis] < 0) shifted[axis] += geometry.extent[axis];
+      }
+      append_pairs_with(particles, geometry, shifted, a, grid.start[runs[k].first_cell],
+                        grid.start[runs[k].end_cell()], batch, body);
+    }
+    if (batch.size > 0) deliver(body, a, batch);
   }
 }
 
 template <int Dim, class Number, class Position, class Body>
 inline void pairs_with(const ParticleSet<Dim, Number>& particles, const Geometry<Dim, Number>& geometry,
-                       const Position& qa, std::uint32_t a, std::uint32_t first, std::uint32_t end, Body& body,
-                       bool batched) {
-  if constexpr (std::is_same_v<Number, std::int64_t>) {
-    if (batched) {
-      batched_pairs_with(particles, geometry, qa, a, first, end, body);
-      return;
-    }
-  }
+                       const Position& qa, std::uint32_t a, std::uint32_t first, std::uint32_t end, Body& body) {
   for (std::uint32_t b = first; b < end; ++b) {
     std::array<double, Dim> dx;
     double r2 = 0.0;
@@ -168,13 +194,19 @@ inline void pairs_with(const ParticleSet<Dim, Number>& particles, const Geometry
 template <int Dim, class Number, class Body>
 inline void pairs_of_cell(const ParticleSet<Dim, Number>& particles, const CellGrid<Dim>& grid,
                           const Geometry<Dim, Number>& geometry, std::int64_t cell, Body& body, bool batched) {
+  if constexpr (std::is_same_v<Number, std::int64_t>) {
+    if (batched) {
+      batched_pairs_of_cell(particles, grid, geometry, cell, body);
+      return;
+    }
+  }
   const auto* runs = grid.runs.data() + cell * CellGrid<Dim>::forward;
   const int run_count = grid.run_count[cell];
   const std::uint32_t cell_end = grid.start[cell + 1];
   for (std::uint32_t a = grid.start[cell]; a < cell_end; ++a) {
     std::array<Number, Dim> qa;
     for (int axis = 0; axis < Dim; ++axis) qa[axis] = particles.position[axis][a];
-    pairs_with(particles, geometry, qa, a, a + 1, cell_end, body, batched);
+    pairs_with(particles, geometry, qa, a, a + 1, cell_end, body);
     for (int k = 0; k < run_count; ++k) {
       // q_a minus the periodic shift of this run: separations are then
       // plain differences, exactly antisymmetric between a and b.
@@ -183,8 +215,7 @@ inline void pairs_of_cell(const ParticleSet<Dim, Number>& particles, const CellG
         if (runs[k].wrap[axis] > 0) shifted[axis] -= geometry.extent[axis];
         else if (runs[k].wrap[axis] < 0) shifted[axis] += geometry.extent[axis];
       }
-      pairs_with(particles, geometry, shifted, a, grid.start[runs[k].first_cell], grid.start[runs[k].end_cell()], body,
-                 batched);
+      pairs_with(particles, geometry, shifted, a, grid.start[runs[k].first_cell], grid.start[runs[k].end_cell()], body);
     }
   }
 }
