@@ -49,7 +49,7 @@ TEST_CASE("the batched pair loop's conversions give round_odd_to's integers and 
     values.push_back(half);
     values.push_back(-half);
   }
-  if (values.size() % 2 != 0) values.push_back(0.0);
+  while (values.size() % rounding_lanes != 0) values.push_back(0.0);
   std::vector<std::int64_t> rounded(values.size());
   REQUIRE(round_odd_small(values.data(), rounded.data(), static_cast<int>(values.size())));
   std::size_t differ_from_round_odd = 0, differ_from_nearest_even = 0;
@@ -63,11 +63,13 @@ TEST_CASE("the batched pair loop's conversions give round_odd_to's integers and 
   CHECK(differ_from_nearest_even >= 6);
   // Out of range, NaN and infinities included, is reported, in either lane.
   for (double outside : {2251799813685248.0, -3e18, std::nan(""), -std::numeric_limits<double>::infinity()}) {
-    for (int lane = 0; lane < 2; ++lane) {
-      double pair[2] = {1.5, -2.5};
-      std::int64_t out[2];
-      pair[lane] = outside;
-      CHECK_FALSE(round_odd_small(pair, out, 2));
+    for (int lane = 0; lane < rounding_lanes; ++lane) {
+      double lanes[rounding_lanes] = {1.5, -2.5, 0.5, 7.0};
+      std::int64_t out[rounding_lanes];
+      lanes[lane] = outside;
+      CHECK_FALSE(round_odd_small(lanes, out, rounding_lanes));
+      lanes[lane] = 3.5; // control: in range, every lane passes
+      CHECK(round_odd_small(lanes, out, rounding_lanes));
     }
   }
   // int64 to double: exact, so equal to the conversion instruction's value, up to |v| < 2^51.

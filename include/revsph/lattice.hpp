@@ -63,19 +63,21 @@ inline double small_to_double(std::int64_t v) {
   return std::bit_cast<double>(v + conversion_magic_bits) - conversion_magic;
 }
 
-// round_odd_to<std::int64_t>(y[k]) for k < count (a multiple of two), two
-// lanes at a time; false (and `out` unusable) unless every |y[k]| < 2^51,
+// round_odd_to<std::int64_t>(y[k]) for k < count (a multiple of
+// rounding_lanes), four lanes at a time (one AVX2 vector, two SSE2 ones); false (and `out` unusable) unless every |y[k]| < 2^51,
 // NaN included. y + 1.5 * 2^52 rounds to the nearest integer with ties to
 // even; an exact tie (y - nearest = +-1/2, exact) on the side of y's sign
 // is then moved one away from zero, which is round_odd_to's rule. Written
 // with vector types, since GCC does not vectorise the tie's select or the
 // range test written per value.
+inline constexpr int rounding_lanes = 4;
 [[nodiscard, gnu::always_inline]] inline bool round_odd_small(const double* y, std::int64_t* out, int count) {
-  using Lanes = double __attribute__((vector_size(16)));
-  using IntegerLanes = std::int64_t __attribute__((vector_size(16)));
+  using Lanes = double __attribute__((vector_size(8 * rounding_lanes)));
+  using IntegerLanes = std::int64_t __attribute__((vector_size(8 * rounding_lanes)));
   constexpr std::int64_t magnitude_bits = 0x7fffffffffffffff;
-  IntegerLanes in_range = {-1, -1};
-  for (int k = 0; k < count; k += 2) {
+  static_assert(rounding_lanes == 4); // the lanes named below
+  IntegerLanes in_range = {-1, -1, -1, -1};
+  for (int k = 0; k < count; k += rounding_lanes) {
     Lanes value;
     std::memcpy(&value, y + k, sizeof value);
     const Lanes magnitude = __builtin_bit_cast(Lanes, __builtin_bit_cast(IntegerLanes, value) & magnitude_bits);
@@ -87,7 +89,7 @@ inline double small_to_double(std::int64_t v) {
     const IntegerLanes rounded = __builtin_bit_cast(IntegerLanes, (nearest + step) + conversion_magic) - conversion_magic_bits;
     std::memcpy(out + k, &rounded, sizeof rounded);
   }
-  return (in_range[0] & in_range[1]) != 0;
+  return (in_range[0] & in_range[1] & in_range[2] & in_range[3]) != 0;
 }
 
 // Per-type lattice arithmetic. Every conversion and addition reports overflow

@@ -56,13 +56,15 @@ struct PairBatch {
   double r2[capacity];      // |x_a - x_b|^2, m^2
 };
 
-// n rounded up to even, each array's entry n set to zero if n is odd: a
-// whole number of two-lane vectors, none reading an unset value.
+// n rounded up to a multiple of rounding_lanes (lattice.hpp), each
+// array's entries from n on set to zero: a whole number of vectors for
+// round_odd_small, none reading an unset value. The batch's capacity is a
+// multiple, so the padding stays inside the arrays.
 template <class... Arrays>
-inline int round_up_to_even(int n, Arrays*... arrays) {
-  if (n % 2 == 0) return n;
-  ((arrays[n] = 0.0), ...);
-  return n + 1;
+inline int round_up_to_lanes(int n, Arrays*... arrays) {
+  static_assert(PairBatch<2>::capacity % rounding_lanes == 0 && PairBatch<3>::capacity % rounding_lanes == 0);
+  for (; n % rounding_lanes != 0; ++n) ((arrays[n] = 0.0), ...);
+  return n;
 }
 
 namespace detail {

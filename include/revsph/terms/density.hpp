@@ -45,7 +45,7 @@ struct DensitySummation {
       share_a[k] = mass[batch.b[k]] * w * inverse_quantum;
       share_b[k] = mass_a * w * inverse_quantum;
     }
-    const int lanes = round_up_to_even(n, share_a, share_b);
+    const int lanes = round_up_to_lanes(n, share_a, share_b);
     if (!round_odd_small(share_a, count_a, lanes) || !round_odd_small(share_b, count_b, lanes)) {
       for (int k = 0; k < n; ++k) {
         count_a[k] = round_odd_to<std::int64_t>(share_a[k]);

@@ -54,20 +54,26 @@ struct PressureImpulse {
       alignas(64) std::int64_t rounded[Dim][capacity];
       bool small = true;
       for (int axis = 0; axis < Dim; ++axis) {
-        small &= round_odd_small(share[axis], rounded[axis], round_up_to_even(n, share[axis]));
+        small &= round_odd_small(share[axis], rounded[axis], round_up_to_lanes(n, share[axis]));
       }
       if (small) {
+        // a's impulse is summed in a register, in the same order of
+        // additions as in memory (no b of the batch is a), so every partial
+        // sum and every overflow is the one-pair form's.
+        std::array<std::int64_t, Dim> on_a;
+        for (int axis = 0; axis < Dim; ++axis) on_a[axis] = impulse[axis][a];
         for (int k = 0; k < n; ++k) {
           const std::uint32_t b = batch.b[k];
           const bool b_moves = kind[b] == Kind::fluid;
           if (!a_moves && !b_moves) continue;
           for (int axis = 0; axis < Dim; ++axis) {
             bool fits = true;
-            if (a_moves) fits &= NumberTraits<Number>::add(impulse[axis][a], rounded[axis][k], impulse[axis][a]);
+            if (a_moves) fits &= NumberTraits<Number>::add(on_a[axis], rounded[axis][k], on_a[axis]);
             if (b_moves) fits &= NumberTraits<Number>::sub(impulse[axis][b], rounded[axis][k], impulse[axis][b]);
             if (!fits) failure.record(std::min(id[a], id[b]), "lattice overflow in the impulse");
           }
         }
+        for (int axis = 0; axis < Dim; ++axis) impulse[axis][a] = on_a[axis];
         return;
       }
     }
