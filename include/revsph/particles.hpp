@@ -28,6 +28,7 @@ struct ParticleValues {
     const double* values;
     std::size_t mask;
     double operator[](std::size_t i) const { return values[i & mask]; }
+    bool uniform() const { return mask == 0; }
   };
 
   double operator[](std::size_t i) const { return values[i & mask]; }

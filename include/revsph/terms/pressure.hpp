@@ -31,7 +31,7 @@ struct PressureImpulse {
   void operator()(std::uint32_t a, std::uint32_t b, const std::array<double, Dim>& dx, double r2) const {
     const bool a_moves = kind[a] == Kind::fluid, b_moves = kind[b] == Kind::fluid;
     if (!a_moves && !b_moves) return;
-    add_pair(a, b, a_moves, b_moves, pair_scalar(mass[a], pressure_factor[a], b, r2), dx.data(), 1);
+    add_pair(a, b, a_moves, b_moves, pair_scalar(mass[a] * mass[b], pressure_factor[a], b, r2), dx.data(), 1);
   }
 
   // The same impulses for a batch of pairs: the scalar factors and shares
@@ -45,7 +45,13 @@ struct PressureImpulse {
     alignas(64) double share[Dim][capacity];
     const int n = batch.size;
     const double mass_a = mass[a], factor_a = pressure_factor[a];
-    for (int k = 0; k < n; ++k) scalar[k] = pair_scalar(mass_a, factor_a, batch.b[k], batch.r2[k]);
+    if (mass.uniform()) {
+      // m_a m_b is the same product for every pair.
+      const double mass_product = mass_a * mass_a;
+      for (int k = 0; k < n; ++k) scalar[k] = pair_scalar(mass_product, factor_a, batch.b[k], batch.r2[k]);
+    } else {
+      for (int k = 0; k < n; ++k) scalar[k] = pair_scalar(mass_a * mass[batch.b[k]], factor_a, batch.b[k], batch.r2[k]);
+    }
     for (int axis = 0; axis < Dim; ++axis) {
       for (int k = 0; k < n; ++k) share[axis][k] = -scalar[k] * batch.dx[axis][k];
     }
@@ -87,9 +93,10 @@ struct PressureImpulse {
 
 private:
   // m_a m_b (P_a/rho_a^2 + P_b/rho_b^2) W'(r)/r (dt/2)/dp, the one expression of both forms
-  // (a's mass and pressure factor passed in, so the batch reads them once).
-  [[gnu::always_inline]] double pair_scalar(double mass_a, double factor_a, std::uint32_t b, double r2) const {
-    return (mass_a * mass[b]) * (factor_a + pressure_factor[b]) * kernel.gradient_over_r(std::sqrt(r2)) * impulse_scale;
+  // (m_a m_b and a's pressure factor passed in, so a batch computes them
+  // once where it can).
+  [[gnu::always_inline]] double pair_scalar(double mass_product, double factor_a, std::uint32_t b, double r2) const {
+    return mass_product * (factor_a + pressure_factor[b]) * kernel.gradient_over_r(std::sqrt(r2)) * impulse_scale;
   }
 
   // -scalar dx rounded once per axis, added to a and taken from b; dx[axis * stride] is the separation.
