@@ -64,8 +64,8 @@ inline double small_to_double(std::int64_t v) {
 }
 
 // round_odd_to<std::int64_t>(y[k]) for k < count (a multiple of
-// rounding_lanes), four lanes at a time (one AVX2 vector, two SSE2 ones); false (and `out` unusable) unless every |y[k]| < 2^51,
-// NaN included. y + 1.5 * 2^52 rounds to the nearest integer with ties to
+// rounding_lanes), four lanes at a time (one AVX2 vector, two SSE2 ones);
+// false (and `out` unusable) unless every |y[k]| < 2^51, NaN included. y + 1.5 * 2^52 rounds to the nearest integer with ties to
 // even; an exact tie (y - nearest = +-1/2, exact) on the side of y's sign
 // is then moved one away from zero, which is round_odd_to's rule. Written
 // with vector types, since GCC does not vectorise the tie's select or the

@@ -43,10 +43,9 @@ struct Geometry {
 };
 
 // Pairs (a, b_k) within the support, in the order found (a's own cell,
-// then the forward runs, b ascending in each). The
-// separations and squared distances are the bits the one-pair loop
-// computes; the batch only groups the pairs so a term can evaluate them
-// lane by lane.
+// then the forward runs, b ascending in each). The separations and squared
+// distances are the bits the one-pair loop computes; the batch only groups
+// the pairs so a term can evaluate them lane by lane.
 template <int Dim>
 struct PairBatch {
   static constexpr int capacity = 64;
@@ -68,6 +67,19 @@ inline int round_up_to_lanes(int n, Arrays*... arrays) {
 }
 
 namespace detail {
+
+// q_a minus the periodic shift of `run`: separations from it are then plain
+// differences, exactly antisymmetric between a and b.
+template <int Dim, class Number, class Position>
+[[gnu::always_inline]] inline Position shifted_for_run(const Position& qa, const typename CellGrid<Dim>::Run& run,
+                                                       const Geometry<Dim, Number>& geometry) {
+  Position shifted = qa;
+  for (int axis = 0; axis < Dim; ++axis) {
+    if (run.wrap[axis] > 0) shifted[axis] -= geometry.extent[axis];
+    else if (run.wrap[axis] < 0) shifted[axis] += geometry.extent[axis];
+  }
+  return shifted;
+}
 
 // Whether every separation the loop forms (|q_a - q_b| below twice the
 // extent, periodic shift included) converts exactly by small_to_double.
@@ -165,13 +177,8 @@ REVSPH_VECTOR_CLONES inline void batched_pairs_of_cell(const ParticleSet<Dim, st
     batch.size = 0;
     append_pairs_with(particles, geometry, qa, a, a + 1, cell_end, batch, body);
     for (int k = 0; k < run_count; ++k) {
-      std::array<std::int64_t, Dim> shifted = qa;
-      for (int axis = 0; axis < Dim; ++axis) {
-        if (runs[k].wrap[axis] > 0) shifted[axis] -= geometry.extent[axis];
-        else if (runs[k].wrap[axis] < 0) shifted[axis] += geometry.extent[axis];
-      }
-      append_pairs_with(particles, geometry, shifted, a, grid.start[runs[k].first_cell],
-                        grid.start[runs[k].end_cell()], batch, body);
+      append_pairs_with(particles, geometry, shifted_for_run<Dim>(qa, runs[k], geometry), a,
+                        grid.start[runs[k].first_cell], grid.start[runs[k].end_cell()], batch, body);
     }
     if (batch.size > 0) deliver(body, a, batch);
   }
@@ -210,14 +217,8 @@ inline void pairs_of_cell(const ParticleSet<Dim, Number>& particles, const CellG
     for (int axis = 0; axis < Dim; ++axis) qa[axis] = particles.position[axis][a];
     pairs_with(particles, geometry, qa, a, a + 1, cell_end, body);
     for (int k = 0; k < run_count; ++k) {
-      // q_a minus the periodic shift of this run: separations are then
-      // plain differences, exactly antisymmetric between a and b.
-      std::array<Number, Dim> shifted = qa;
-      for (int axis = 0; axis < Dim; ++axis) {
-        if (runs[k].wrap[axis] > 0) shifted[axis] -= geometry.extent[axis];
-        else if (runs[k].wrap[axis] < 0) shifted[axis] += geometry.extent[axis];
-      }
-      pairs_with(particles, geometry, shifted, a, grid.start[runs[k].first_cell], grid.start[runs[k].end_cell()], body);
+      pairs_with(particles, geometry, shifted_for_run<Dim>(qa, runs[k], geometry), a, grid.start[runs[k].first_cell],
+                 grid.start[runs[k].end_cell()], body);
     }
   }
 }

@@ -40,37 +40,30 @@ struct DensitySummation {
     alignas(64) std::int64_t count_a[capacity], count_b[capacity];
     const int n = batch.size;
     const double mass_a = mass[a];
-    if (mass.uniform()) {
-      // One mass: both shares are (m w) / quantum, one rounding for both.
+    // One mass for every particle: both shares are (m w) / quantum, rounded
+    // once for both.
+    const bool one_mass = mass.uniform();
+    if (one_mass) {
       for (int k = 0; k < n; ++k) share_a[k] = mass_a * kernel.value(std::sqrt(batch.r2[k])) * inverse_quantum;
-      const int lanes = round_up_to_lanes(n, share_a);
-      if (!round_odd_small(share_a, count_a, lanes)) {
-        for (int k = 0; k < n; ++k) count_a[k] = round_odd_to<std::int64_t>(share_a[k]);
-      }
-      std::int64_t sum_a = 0;
+    } else {
       for (int k = 0; k < n; ++k) {
-        sum_a += count_a[k];
-        density[batch.b[k]] += count_a[k];
+        const double w = kernel.value(std::sqrt(batch.r2[k]));
+        share_a[k] = mass[batch.b[k]] * w * inverse_quantum;
+        share_b[k] = mass_a * w * inverse_quantum;
       }
-      density[a] += sum_a;
-      return;
     }
-    for (int k = 0; k < n; ++k) {
-      const double w = kernel.value(std::sqrt(batch.r2[k]));
-      share_a[k] = mass[batch.b[k]] * w * inverse_quantum;
-      share_b[k] = mass_a * w * inverse_quantum;
-    }
-    const int lanes = round_up_to_lanes(n, share_a, share_b);
-    if (!round_odd_small(share_a, count_a, lanes) || !round_odd_small(share_b, count_b, lanes)) {
+    const int lanes = one_mass ? round_up_to_lanes(n, share_a) : round_up_to_lanes(n, share_a, share_b);
+    if (!round_odd_small(share_a, count_a, lanes) || (!one_mass && !round_odd_small(share_b, count_b, lanes))) {
       for (int k = 0; k < n; ++k) {
         count_a[k] = round_odd_to<std::int64_t>(share_a[k]);
-        count_b[k] = round_odd_to<std::int64_t>(share_b[k]);
+        if (!one_mass) count_b[k] = round_odd_to<std::int64_t>(share_b[k]);
       }
     }
+    const std::int64_t* count_to_b = one_mass ? count_a : count_b;
     std::int64_t sum_a = 0;
     for (int k = 0; k < n; ++k) {
       sum_a += count_a[k];
-      density[batch.b[k]] += count_b[k];
+      density[batch.b[k]] += count_to_b[k];
     }
     density[a] += sum_a;
   }
