@@ -184,27 +184,33 @@ std::vector<std::int64_t> gather_all(std::int64_t value) {
   return values;
 }
 
-std::vector<std::byte> gather_all_bytes(const void* data, std::size_t bytes) {
-  std::vector<std::byte> all(bytes);
-  if (bytes > 0) std::memcpy(all.data(), data, bytes);
+void gather_all_bytes(const void* data, std::size_t bytes, std::vector<std::byte>& all) {
 #ifdef REVSPH_WITH_MPI
-  if (rank_count <= 1) return all;
-  const std::vector<std::int64_t> sizes = gather_all(static_cast<std::int64_t>(bytes));
-  std::vector<int> counts(sizes.size()), offsets(sizes.size());
-  std::int64_t total = 0;
-  for (std::size_t r = 0; r < sizes.size(); ++r) {
-    if (total + sizes[r] > INT32_MAX) throw std::runtime_error("rank exchange: more than 2 GiB of pairs in one gather");
-    offsets[r] = static_cast<int>(total);
-    counts[r] = static_cast<int>(sizes[r]);
-    total += sizes[r];
+  if (rank_count > 1) {
+    // Kept between calls: a gather allocates only when the total grows.
+    static std::vector<std::int64_t> sizes;
+    static std::vector<int> counts, offsets;
+    sizes.assign(static_cast<std::size_t>(rank_count), static_cast<std::int64_t>(bytes));
+    timed([&] { MPI_Allgather(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, sizes.data(), 1, MPI_INT64_T, MPI_COMM_WORLD); });
+    counts.resize(sizes.size());
+    offsets.resize(sizes.size());
+    std::int64_t total = 0;
+    for (std::size_t r = 0; r < sizes.size(); ++r) {
+      if (total + sizes[r] > INT32_MAX) throw std::runtime_error("rank exchange: more than 2 GiB of pairs in one gather");
+      offsets[r] = static_cast<int>(total);
+      counts[r] = static_cast<int>(sizes[r]);
+      total += sizes[r];
+    }
+    all.resize(static_cast<std::size_t>(total));
+    timed([&] {
+      MPI_Allgatherv(data, static_cast<int>(bytes), MPI_BYTE, all.data(), counts.data(), offsets.data(), MPI_BYTE,
+                     MPI_COMM_WORLD);
+    });
+    return;
   }
-  all.assign(static_cast<std::size_t>(total), std::byte{0});
-  timed([&] {
-    MPI_Allgatherv(data, static_cast<int>(bytes), MPI_BYTE, all.data(), counts.data(), offsets.data(), MPI_BYTE,
-                   MPI_COMM_WORLD);
-  });
 #endif
-  return all;
+  all.resize(bytes);
+  if (bytes > 0) std::memcpy(all.data(), data, bytes);
 }
 
 void agree_on_failure(FailureSlot& failure) {

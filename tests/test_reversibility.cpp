@@ -141,4 +141,32 @@ TEST_CASE("1 and 2 threads give the same state hash") {
   CHECK(hashes[0] == hashes[1]);
 }
 
+TEST_CASE("the cell sort puts the particles in the same slots for 1, 2 and 3 threads") {
+  // The sort is stable and split between the threads by slot ranges: every
+  // thread count gives the one-thread order, the canonical order that the
+  // atmosphere's setup sums and numbers in.
+  const int saved = omp_get_max_threads();
+  auto slot_order = [](Engine& engine) {
+    const LatticeArrays arrays = engine.lattice_arrays();
+    return std::vector<std::uint32_t>(arrays.id, arrays.id + arrays.count);
+  };
+  std::vector<std::vector<std::uint32_t>> orders;
+  std::vector<std::uint32_t> later;
+  for (int threads : {1, 2, 3}) {
+    omp_set_num_threads(threads);
+    auto engine = make_engine(random_gas(2, {"lattice.width=int64"}));
+    engine->advance(20);
+    orders.push_back(slot_order(*engine));
+    if (threads == 1) {
+      engine->advance(200);
+      later = slot_order(*engine);
+    }
+  }
+  omp_set_num_threads(saved);
+  CHECK(orders[0] == orders[1]);
+  CHECK(orders[0] == orders[2]);
+  // Control: 200 steps on, particles have changed cells and the order differs.
+  CHECK(orders[0] != later);
+}
+
 } // TEST_SUITE

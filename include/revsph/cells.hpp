@@ -114,8 +114,10 @@ struct CellGrid {
   // loop visits the pairs of these cells only.
   std::int64_t rank_first_cell = 0, rank_end_cell = 0;
 
-  // Splits this rank's layers into 2 * threads slabs of about equal
-  // particle counts; one slab (no threading) when there are too few layers.
+  static constexpr std::int64_t slabs_per_thread = 8;
+  // Splits this rank's layers into between 2 and slabs_per_thread slabs a
+  // thread, of about equal particle counts; one slab (no threading) when
+  // there are fewer layers than 2 a thread.
   // Called at every sort: the vectors keep their capacity.
   void plan_slabs(int threads, int rank = 0, int ranks = 1) {
     const std::int64_t per_layer = cells_per_layer();
@@ -123,7 +125,13 @@ struct CellGrid {
     const std::int64_t first = rank_layers_[rank], end = rank_layers_[rank + 1];
     rank_first_cell = first * per_layer;
     rank_end_cell = end * per_layer;
-    const std::int64_t slabs = 2 * static_cast<std::int64_t>(threads);
+    // Up to slabs_per_thread slabs a thread, at least one layer each: the
+    // threads take them as they finish (neighbour_loop.hpp), which evens
+    // out layers of unequal cost (walls, sponge, clumps). An even count,
+    // so the last slab and the first, neighbours across a periodic seam,
+    // differ in parity.
+    const std::int64_t fewest = 2 * static_cast<std::int64_t>(threads);
+    const std::int64_t slabs = std::max(fewest, std::min(fewest * slabs_per_thread / 2, (end - first) / 2 * 2));
     if (threads <= 1 || end - first < slabs) {
       slab_first_cell.assign({rank_first_cell, rank_end_cell});
       return;

@@ -73,26 +73,57 @@ struct LatticeState {
   double density_of(std::size_t a) const { return static_cast<double>(density_count[a]) * density_quantum; }
 
   // Stable counting sort of the particles by cell; every per-particle array
-  // moves with them (the continuity density included).
+  // moves with them (the continuity density included). Each thread counts
+  // and places one contiguous range of slots; a cell's particles go in the
+  // order (thread, slot), which is slot order: the result is that of the
+  // one-thread sort for any thread count.
   void sort_by_cell() {
     const std::size_t count = size();
     impulses_valid = false; // the impulses' storage is the reorder buffer
     std::int32_t* cell_of_slot = begin_lifetimes<std::int32_t>(pressure_storage.get(), count);
     std::uint32_t* order = begin_lifetimes<std::uint32_t>(pressure_storage.get() + count * sizeof(std::int32_t), count);
-#pragma omp parallel for schedule(static)
-    for (std::size_t slot = 0; slot < count; ++slot) {
-      std::array<Number, Dim> q;
-      for (int axis = 0; axis < Dim; ++axis) q[axis] = particles.position[axis][slot];
-      cell_of_slot[slot] = static_cast<std::int32_t>(grid.cell_of(q));
+    const std::size_t cells = grid.start.size() - 1;
+    const std::size_t threads = static_cast<std::size_t>(omp_get_max_threads());
+    // Per thread and cell: its particles there, then where the next one goes.
+    // Kept between sorts, so the step allocates nothing once it has run.
+    cell_fill_.resize(threads * cells);
+    std::uint32_t* fill = cell_fill_.data();
+#pragma omp parallel num_threads(static_cast<int>(threads))
+    {
+      const std::size_t thread = static_cast<std::size_t>(omp_get_thread_num());
+      const std::size_t team = static_cast<std::size_t>(omp_get_num_threads());
+      const std::size_t first = count * thread / team, end = count * (thread + 1) / team;
+      std::uint32_t* own = fill + thread * cells;
+      std::fill(own, own + cells, 0u);
+      for (std::size_t slot = first; slot < end; ++slot) {
+        std::array<Number, Dim> q;
+        for (int axis = 0; axis < Dim; ++axis) q[axis] = particles.position[axis][slot];
+        cell_of_slot[slot] = static_cast<std::int32_t>(grid.cell_of(q));
+        own[cell_of_slot[slot]]++;
+      }
+#pragma omp barrier
+#pragma omp for schedule(static)
+      for (std::size_t cell = 0; cell < cells; ++cell) {
+        std::uint32_t total = 0;
+        for (std::size_t t = 0; t < team; ++t) total += fill[t * cells + cell];
+        grid.start[cell + 1] = total;
+      }
+#pragma omp single
+      {
+        grid.start[0] = 0;
+        for (std::size_t cell = 0; cell < cells; ++cell) grid.start[cell + 1] += grid.start[cell];
+      }
+#pragma omp for schedule(static)
+      for (std::size_t cell = 0; cell < cells; ++cell) {
+        std::uint32_t next = grid.start[cell];
+        for (std::size_t t = 0; t < team; ++t) {
+          const std::uint32_t here = fill[t * cells + cell];
+          fill[t * cells + cell] = next;
+          next += here;
+        }
+      }
+      for (std::size_t slot = first; slot < end; ++slot) order[own[cell_of_slot[slot]]++] = static_cast<std::uint32_t>(slot);
     }
-    std::fill(grid.start.begin(), grid.start.end(), 0u);
-    for (std::size_t slot = 0; slot < count; ++slot) grid.start[cell_of_slot[slot] + 1]++;
-    for (std::size_t cell = 0; cell + 1 < grid.start.size(); ++cell) grid.start[cell + 1] += grid.start[cell];
-    // Each cell's start is its fill pointer; afterwards it points at the next
-    // cell's start, so the starts move up by one cell.
-    for (std::size_t slot = 0; slot < count; ++slot) order[grid.start[cell_of_slot[slot]]++] = static_cast<std::uint32_t>(slot);
-    for (std::size_t cell = grid.start.size() - 2; cell > 0; --cell) grid.start[cell] = grid.start[cell - 1];
-    grid.start[0] = 0;
     particles.permute(order, impulse_storage.get());
     if (continuity) ParticleSet<Dim, Number>::reorder(density_count, order, impulse_storage.get());
     grid.plan_slabs(omp_get_max_threads(), ranks::rank(), ranks::count());
@@ -106,6 +137,9 @@ struct LatticeState {
     for (std::size_t a = 0; a < count; ++a) slot[particles.id[a]] = static_cast<std::uint32_t>(a);
     return {slot, count};
   }
+
+private:
+  std::vector<std::uint32_t> cell_fill_; // the sort's counts and fill pointers, threads x cells
 };
 
 } // namespace revsph

@@ -127,9 +127,9 @@ private:
     for (const auto& list : per_thread_) pairs_.insert(pairs_.end(), list.begin(), list.end());
     if (ranks::distributed()) {
       // Each rank found the pairs of its cells; every rank applies all of them.
-      const std::vector<std::byte> all = ranks::gather_all_bytes(pairs_.data(), pairs_.size() * sizeof(Pair));
-      pairs_.resize(all.size() / sizeof(Pair));
-      std::memcpy(pairs_.data(), all.data(), all.size());
+      ranks::gather_all_bytes(pairs_.data(), pairs_.size() * sizeof(Pair), gathered_);
+      pairs_.resize(gathered_.size() / sizeof(Pair));
+      std::memcpy(pairs_.data(), gathered_.data(), gathered_.size());
     }
     std::sort(pairs_.begin(), pairs_.end(), [](const Pair& x, const Pair& y) {
       return x.id_low != y.id_low ? x.id_low < y.id_low : x.id_high < y.id_high;
@@ -211,6 +211,7 @@ private:
   // steps they allocate only when the number of pairs grows past it.
   std::vector<std::vector<Pair>> per_thread_;
   std::vector<Pair> pairs_; // the list of the last gather
+  std::vector<std::byte> gathered_; // every rank's pairs, when distributed
 };
 
 } // namespace revsph

@@ -97,9 +97,11 @@ struct ParticleSet {
   static void reorder(std::vector<T>& values, const std::uint32_t* order, std::byte* scratch) {
     const std::size_t count = values.size();
     T* buffer = reinterpret_cast<T*>(scratch);
+#pragma omp parallel for schedule(static)
     for (std::size_t slot = 0; slot < count; ++slot) new (buffer + slot) T(values[order[slot]]);
     buffer = std::launder(buffer);
-    std::copy(buffer, buffer + count, values.begin());
+#pragma omp parallel for schedule(static)
+    for (std::size_t slot = 0; slot < count; ++slot) values[slot] = buffer[slot];
   }
 };
 

@@ -50,8 +50,9 @@ bool any(bool value);
 double largest(double value);
 // Every rank's value, in rank order.
 std::vector<std::int64_t> gather_all(std::int64_t value);
-// The concatenation of every rank's bytes, in rank order.
-std::vector<std::byte> gather_all_bytes(const void* data, std::size_t bytes);
+// The concatenation of every rank's bytes, in rank order, into `all`
+// (resized; its capacity is kept, so repeated gathers do not allocate).
+void gather_all_bytes(const void* data, std::size_t bytes, std::vector<std::byte>& all);
 
 // The failure every rank reports: the smallest particle id any rank
 // recorded, with the cause of the lowest rank that recorded it.
