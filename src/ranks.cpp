@@ -213,6 +213,40 @@ void gather_all_bytes(const void* data, std::size_t bytes, std::vector<std::byte
   if (bytes > 0) std::memcpy(all.data(), data, bytes);
 }
 
+namespace {
+// Shares fit MPI's int counts, or the loop is not split.
+bool splittable(std::size_t count) { return rank_count > 1 && count <= static_cast<std::size_t>(INT32_MAX); }
+std::size_t share_boundary(std::size_t count, int rank) {
+  return static_cast<std::size_t>(static_cast<unsigned __int128>(count) * static_cast<unsigned>(rank) /
+                                  static_cast<unsigned>(rank_count));
+}
+} // namespace
+
+Share share_of(std::size_t count) {
+  if (!splittable(count)) return {0, count};
+  return {share_boundary(count, this_rank), share_boundary(count, this_rank + 1)};
+}
+
+void share_values(double* values, std::size_t count) {
+#ifdef REVSPH_WITH_MPI
+  if (!splittable(count)) return;
+  // Kept between calls: the step allocates nothing here.
+  static std::vector<int> counts, offsets;
+  counts.resize(static_cast<std::size_t>(rank_count));
+  offsets.resize(static_cast<std::size_t>(rank_count));
+  for (int r = 0; r < rank_count; ++r) {
+    offsets[r] = static_cast<int>(share_boundary(count, r));
+    counts[r] = static_cast<int>(share_boundary(count, r + 1) - share_boundary(count, r));
+  }
+  timed([&] {
+    MPI_Allgatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, values, counts.data(), offsets.data(), MPI_DOUBLE, MPI_COMM_WORLD);
+  });
+#else
+  (void)values;
+  (void)count;
+#endif
+}
+
 void agree_on_failure(FailureSlot& failure) {
 #ifdef REVSPH_WITH_MPI
   if (rank_count <= 1) return;

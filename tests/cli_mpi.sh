@@ -85,7 +85,13 @@ check "restart: the last snapshot of 3 then 2 ranks has the integers of one rank
 # (mpirun itself, not under timeout, which would signal the ranks too)
 mpirun -n 2 "$revsph" run "$cases/dam_break_coarse.toml" --steps 100000 --threads 1 --out stopped > stopped.out 2> stopped.err &
 runner=$!
-sleep 5
+# The signal goes once the ranks are stepping (the t = 0 snapshot is
+# written), not after a fixed time a loaded machine may not reach.
+for _ in $(seq 600); do
+  [ -f stopped/dam_break_coarse_000000000.h5 ] && break
+  sleep 0.1
+done
+sleep 1
 kill -TERM $runner
 wait $runner
 checkpoint=$(ls stopped/*_checkpoint.h5 2> /dev/null | head -1)

@@ -9,6 +9,7 @@
 #include "revsph/kernels.hpp"
 #include "revsph/lattice_state.hpp"
 #include "revsph/neighbour_loop.hpp"
+#include "revsph/ranks.hpp"
 #include "revsph/scene.hpp"
 #include "revsph/terms/background_pressure.hpp"
 #include "revsph/terms/density.hpp"
@@ -109,11 +110,15 @@ private:
   double* pressure_factor_ = nullptr;  // P / rho^2, in the state's pressure storage
   std::array<Number*, Dim> impulse_{}; // in the state's impulse storage
 
+  // P / rho^2 per particle. With several ranks each computes its share of
+  // the slots and the shares are copied to all: a particle's factor is
+  // the same double whichever rank computes it.
   void pressure(State& state, FailureSlot& failure, long long step) {
     const std::size_t count = state.size();
     pressure_factor_ = begin_lifetimes<double>(state.pressure_storage.get(), count);
+    const ranks::Share share = ranks::share_of(count);
 #pragma omp parallel for schedule(static)
-    for (std::size_t a = 0; a < count; ++a) {
+    for (std::size_t a = share.first; a < share.end; ++a) {
       const double rho = state.density_of(a);
       const double pressure = pair_pressure_of(state, a, rho);
       pressure_factor_[a] = pressure / (rho * rho);
@@ -121,7 +126,9 @@ private:
         failure.record(state.particles.id[a], "non-finite pressure (density not positive?)");
       }
     }
+    if (ranks::distributed()) ranks::agree_on_failure(failure);
     failure.raise_if_failed(step);
+    ranks::share_values(pressure_factor_, count);
   }
 
   void impulses(State& state, FailureSlot& failure, long long step) {

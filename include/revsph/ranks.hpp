@@ -54,6 +54,16 @@ std::vector<std::int64_t> gather_all(std::int64_t value);
 // (resized; its capacity is kept, so repeated gathers do not allocate).
 void gather_all_bytes(const void* data, std::size_t bytes, std::vector<std::byte>& all);
 
+// A per-particle loop split between the ranks: this rank's slots
+// [first, end) of `count`, the ranks' shares in rank order.
+struct Share {
+  std::size_t first = 0, end = 0;
+};
+Share share_of(std::size_t count);
+// After every rank has computed values[a] for the slots of its share_of,
+// every rank holds all of them (the same doubles, copied, not combined).
+void share_values(double* values, std::size_t count);
+
 // The failure every rank reports: the smallest particle id any rank
 // recorded, with the cause of the lowest rank that recorded it.
 void agree_on_failure(FailureSlot& failure);
