@@ -1,10 +1,12 @@
 // The ranks of an MPI run. Every rank holds the whole state and takes
-// every per-particle step; the pair loops are split between the ranks by
-// cell layers (each cell's pairs go to one rank), and what they add up is
-// summed over the ranks in integers. Integer sums do not depend on the
-// order or the split, so a run has the same bits for any rank count, as
-// for any thread count. Without MPI (or outside mpirun) there is one rank
-// and every call here is a no-op.
+// every per-particle step on it; the pair loops are split between the
+// ranks by cell layers (each cell's pairs go to one rank), and what they
+// add up is summed over the ranks in integers. Integer sums do not depend
+// on the order or the split, so a run has the same bits for any rank
+// count, as for any thread count. Per-particle values that are the same
+// double whoever computes them (the pressure factors) may be computed in
+// shares and copied (share_of, share_values). Without MPI (or outside
+// mpirun) there is one rank and every call here is a no-op.
 #pragma once
 
 #include "revsph/failure.hpp"
