@@ -25,8 +25,8 @@ on_ranks() { # on_ranks K revsph-arguments...: the command on K ranks, one threa
   shift
   timeout 300 mpirun -n "$k" "$revsph" "$@" --threads 1
 }
-hash_of() { # the state hash of a JSON summary, or a word no hash equals
-  python3 -c "import json,sys; print(json.loads(open('$1').read().strip().splitlines()[-1])['state_hash'])" 2> /dev/null ||
+hash_of() { # hash_of SUMMARY [KEY]: the state hash (or KEY) of a JSON summary, or a word no hash equals
+  python3 -c "import json,sys; print(json.loads(open('$1').read().strip().splitlines()[-1])['${2:-state_hash}'])" 2> /dev/null ||
     echo "no-hash-in-$1"
 }
 
@@ -50,12 +50,13 @@ for scene in gas2d gas3d vortex dam dam_viscous dam_continuity trex_run; do
   "$revsph" run "${arguments[@]}" --threads 1 --no-output --json > "$scene.alone.json" 2> "$scene.alone.err"
   check "$scene: runs without mpirun" [ $? -eq 0 ]
   alone=$(hash_of "$scene.alone.json")
+  # One roundtrip a rank count: its state at the turn is the run's after N
+  # steps (state_hash_turn), and it must come back exactly (exit 0).
   for k in 1 2 3 4; do
-    on_ranks "$k" run "${arguments[@]}" --no-output --json > "$scene.$k.json" 2> "$scene.$k.err"
-    check "$scene on $k ranks: exit 0" [ $? -eq 0 ]
-    check "$scene on $k ranks: the state hash of one rank ($alone)" [ "$(hash_of "$scene.$k.json")" = "$alone" ]
-    on_ranks "$k" roundtrip "${arguments[@]}" --no-output > "$scene.$k.roundtrip" 2>&1
-    check "$scene on $k ranks: the roundtrip is exact" [ $? -eq 0 ]
+    on_ranks "$k" roundtrip "${arguments[@]}" --no-output --json > "$scene.$k.json" 2> "$scene.$k.err"
+    check "$scene on $k ranks: the roundtrip is exact (exit 0)" [ $? -eq 0 ]
+    check "$scene on $k ranks: the state hash of one rank's run ($alone) at the turn" \
+      [ "$(hash_of "$scene.$k.json" state_hash_turn)" = "$alone" ]
   done
   check "$scene on 3 ranks: the summary counts 3 ranks" [ "$(field "$scene.3.json" ranks)" = "3" ]
   unset -n arguments
@@ -65,7 +66,7 @@ check "gas2d on 3 ranks: every rank has particles" [ "$(field gas2d.3.json rank_
 # The control: another seed jitters the particles differently.
 for k in 1 2 3 4; do
   on_ranks "$k" run "${gas2d[@]}" --set initial.seed=2 --no-output --json > seed2.$k.json 2> /dev/null
-  check "control: seed 2 on $k ranks differs from seed 1" [ "$(hash_of seed2.$k.json)" != "$(hash_of gas2d.1.json)" ]
+  check "control: seed 2 on $k ranks differs from seed 1" [ "$(hash_of seed2.$k.json)" != "$(hash_of gas2d.1.json state_hash_turn)" ]
 done
 
 # Restart: written on 3 ranks, continued on 2, equals the run on one.
