@@ -43,6 +43,9 @@ bool Scene::has_walls() const {
   return false;
 }
 double Scene::signal_speed() const {
+  if (sounding.enabled) {
+    return std::sqrt(eos.gamma * gas_constant * sounding.highest_temperature(box_lower()[dimension - 1], box_upper()[dimension - 1]));
+  }
   if (isothermal_atmosphere) return std::sqrt(eos.gamma * gas_constant * temperature);
   if (eos.type == EosType::ideal_gas) return std::sqrt(eos.gamma * pressure / density);
   return eos.sound_speed;
@@ -52,16 +55,28 @@ double Scene::buoyancy_frequency() const {
   const double specific_heat = eos.gamma * gas_constant / (eos.gamma - 1.0); // cp
   return std::fabs(gravity[dimension - 1]) / std::sqrt(specific_heat * temperature);
 }
-double Scene::atmosphere_density(double z) const { return density * math::exponential(-z / scale_height()); }
-double Scene::atmosphere_pressure(double z) const { return atmosphere_density(z) * gas_constant * temperature; }
+double Scene::atmosphere_density(double z) const {
+  if (sounding.enabled) return sounding.density(z);
+  return density * math::exponential(-z / scale_height());
+}
+double Scene::atmosphere_pressure(double z) const {
+  if (sounding.enabled) return sounding.pressure(z);
+  return atmosphere_density(z) * gas_constant * temperature;
+}
+BackgroundFlow Scene::background_flow() const {
+  BackgroundFlow flow;
+  flow.uniform = flow_velocity;
+  if (sounding.has_wind()) flow.profile = std::make_shared<const Sounding>(sounding);
+  return flow;
+}
 double Scene::min_particle_mass() const {
   const double volume = math::whole_power(spacing, dimension);
-  if (!isothermal_atmosphere) return density * volume;
+  if (!stratified()) return density * volume;
   return atmosphere_density(box_upper()[dimension - 1]) * volume;
 }
 double Scene::max_particle_mass() const {
   const double volume = math::whole_power(spacing, dimension);
-  if (!isothermal_atmosphere) return density * volume;
+  if (!stratified()) return density * volume;
   return atmosphere_density(box_lower()[dimension - 1]) * volume;
 }
 double Scene::time_step() const {
@@ -90,7 +105,7 @@ const Scene& defaults() {
 const std::set<std::string>& scene_sections() {
   static const std::set<std::string> sections = {"scene", "domain", "particles", "kernel", "material",
                                                  "sph", "gravity", "lattice", "time", "initial", "wave_mode", "terrain", "flow",
-                                                 "sponge", "lateral_zones", "fluid", "output"};
+                                                 "sponge", "lateral_zones", "sounding", "fluid", "output"};
   return sections;
 }
 
@@ -371,17 +386,26 @@ void read_initial(const SceneDocument& reader, Scene& scene) {
   if (scene.jitter < 0 || scene.jitter >= 0.5) initial.fail("jitter", "must be in [0, 0.5) particle spacings");
   std::string stratification = initial.text("stratification", defaults().isothermal_atmosphere ? "isothermal" : "none");
   if (stratification == "isothermal") scene.isothermal_atmosphere = true;
-  else if (stratification != "none") initial.fail("stratification", "unknown stratification '" + stratification + "' (none, isothermal)");
+  else if (stratification == "sounding") scene.sounding.enabled = true;
+  else if (stratification != "none") {
+    initial.fail("stratification", "unknown stratification '" + stratification + "' (none, isothermal, sounding)");
+  }
+  if (scene.sounding.enabled && initial.has("temperature")) {
+    initial.fail("temperature", "the sounding gives the temperature: leave initial.temperature out");
+  }
   scene.temperature = initial.number("temperature", defaults().temperature);
   check_positive(initial, "temperature", scene.temperature);
-  if (scene.isothermal_atmosphere) {
+  if (scene.stratified()) {
     if (scene.eos.type != EosType::ideal_gas) initial.fail("stratification", "needs the ideal_gas equation of state");
     bool vertical = scene.gravity[dim - 1] < 0;
     for (int axis = 0; axis + 1 < dim; ++axis) vertical &= scene.gravity[axis] == 0;
     if (!vertical) initial.fail("stratification", "needs gravity along the last axis, pointing down");
   }
-  if (scene.background_pressure_fraction != 0 && !scene.isothermal_atmosphere) {
-    reader.section("material").fail("background_pressure_fraction", "needs initial.stratification = \"isothermal\" (the background it subtracts)");
+  if (scene.background_pressure_fraction != 0 && !scene.stratified()) {
+    reader.section("material").fail("background_pressure_fraction", "needs a stratified atmosphere, initial.stratification = \"isothermal\" or \"sounding\" (the background it subtracts)");
+  }
+  if (scene.sounding.enabled && reader.section("material").has("density")) {
+    reader.section("material").fail("density", "the sounding gives the density (its ground pressure and temperature): leave material.density out");
   }
   scene.relaxation_steps = initial.integer("relaxation_steps", defaults().relaxation_steps);
   if (scene.relaxation_steps < 0) initial.fail("relaxation_steps", "must not be negative");
@@ -389,8 +413,8 @@ void read_initial(const SceneDocument& reader, Scene& scene) {
   if (scene.relaxation_damping < 0 || scene.relaxation_damping >= 1) initial.fail("relaxation_damping", "must be in [0, 1)");
   scene.density_matching_sweeps = initial.integer("density_matching_sweeps", defaults().density_matching_sweeps);
   if (scene.density_matching_sweeps < 0) initial.fail("density_matching_sweeps", "must not be negative");
-  if (scene.density_matching_sweeps > 0 && !scene.isothermal_atmosphere) {
-    initial.fail("density_matching_sweeps", "needs initial.stratification = \"isothermal\" (the profile it matches)");
+  if (scene.density_matching_sweeps > 0 && !scene.stratified()) {
+    initial.fail("density_matching_sweeps", "needs initial.stratification = \"isothermal\" or \"sounding\" (the profile it matches)");
   }
   long long seed = initial.integer("seed", static_cast<long long>(defaults().seed));
   if (seed < 0) initial.fail("seed", "must not be negative");
@@ -421,6 +445,49 @@ void read_wave_mode(const SceneDocument& reader, Scene& scene) {
     }
   }
   wave.reject_unknown_keys();
+}
+
+// [sounding]: the levels [z, T or theta, U], the column the second number
+// is and the ground pressure; the levels span the gas, and the profile
+// stays positive over the whole box.
+void read_sounding(const SceneDocument& reader, Scene& scene) {
+  const int dim = scene.dimension;
+  SectionReader section = reader.section("sounding");
+  Sounding& sounding = scene.sounding;
+  if (!reader.document.contains("sounding")) {
+    if (sounding.enabled) section.fail("levels", "initial.stratification = \"sounding\" needs a [sounding] section");
+    return;
+  }
+  if (!sounding.enabled) section.fail("levels", "a [sounding] needs initial.stratification = \"sounding\"");
+  const std::string variable = section.text("variable", "temperature");
+  if (variable == "potential_temperature") sounding.potential = true;
+  else if (variable != "temperature") {
+    section.fail("variable", "unknown variable '" + variable + "' (temperature, potential_temperature)");
+  }
+  sounding.ground_pressure = section.number("ground_pressure", sounding.ground_pressure);
+  check_positive(section, "ground_pressure", sounding.ground_pressure);
+  const auto levels = section.rows("levels", 2, 3, "[z, T] or [z, T, U]");
+  if (levels.size() < 2) section.fail("levels", "a sounding needs at least two levels (or sounding.table, a CSV file)");
+  for (std::size_t k = 0; k < levels.size(); ++k) {
+    const std::string level = "level " + std::to_string(k + 1) + ": ";
+    if (k > 0 && !(levels[k][0] > levels[k - 1][0])) section.fail("levels", level + "z must increase");
+    if (!(levels[k][1] > 0)) section.fail("levels", level + (sounding.potential ? "theta" : "T") + " must be positive");
+    sounding.height.push_back(levels[k][0]);
+    sounding.value.push_back(levels[k][1]);
+    if (levels[k].size() == 3) sounding.wind.push_back(levels[k][2]);
+  }
+  const double top = scene.size[dim - 1];
+  if (sounding.height.front() > 0.0 || sounding.height.back() < top) {
+    section.fail("levels", "the levels must span the gas, z from 0 (or below) to domain.size z (" + std::to_string(top) +
+                               " m) or above; beyond the ends the end values hold");
+  }
+  sounding.prepare(std::fabs(scene.gravity[dim - 1]), scene.gas_constant, scene.eos.gamma, scene.reference_pressure);
+  const double box_top = scene.box_upper()[dim - 1];
+  if (sounding.potential && !(sounding.exner(box_top) > 0)) {
+    section.fail("levels", "the pressure of this theta profile reaches zero below the top of the box (" +
+                               std::to_string(box_top) + " m)");
+  }
+  section.reject_unknown_keys();
 }
 
 // [terrain]: the shape's parameters, or the table of a "table" profile
@@ -478,7 +545,7 @@ void read_terrain(const SceneDocument& reader, Scene& scene) {
     scene.terrain.crest = terrain.number("crest", 0.5 * scene.size[0]);
     if (scene.terrain.crest < 0 || scene.terrain.crest > scene.size[0]) terrain.fail("crest", "must lie in [0, domain.size x]");
     scene.terrain.period = scene.size[0];
-    if (!scene.isothermal_atmosphere) terrain.fail("height", "terrain needs initial.stratification = \"isothermal\"");
+    if (!scene.stratified()) terrain.fail("height", "terrain needs initial.stratification = \"isothermal\" or \"sounding\"");
     if (dim != 2 || !scene.periodic[0] || scene.periodic[1]) terrain.fail("height", "terrain needs a 2D scene, periodic in x, walled in z");
     if (scene.terrain.height > 0.5 * scene.spacing * scene.wall_layers) {
       terrain.fail(scene.terrain.shape == TerrainShape::table ? "profile" : "height",
@@ -488,23 +555,32 @@ void read_terrain(const SceneDocument& reader, Scene& scene) {
   terrain.reject_unknown_keys();
 }
 
-// [flow].
+// [flow]: a uniform U (flow.velocity), or U(z) from the sounding's wind
+// column; the same requirements for both.
 void read_flow(const SceneDocument& reader, Scene& scene) {
   SectionReader flow = reader.section("flow");
+  if (scene.sounding.has_wind() && flow.has("velocity")) {
+    flow.fail("velocity", "the sounding's wind column gives U(z): leave flow.velocity out");
+  }
   scene.flow_velocity = flow.number("velocity", defaults().flow_velocity);
-  if (scene.flow_velocity != 0) {
-    if (!scene.isothermal_atmosphere || !scene.periodic[0]) {
-      flow.fail("velocity", "a background flow needs the isothermal atmosphere and a periodic x axis");
+  if (scene.has_flow()) {
+    // The wind column's errors name the sounding's levels.
+    auto refuse = [&](const std::string& message) {
+      if (scene.sounding.has_wind()) reader.section("sounding").fail("levels", message);
+      flow.fail("velocity", message);
+    };
+    if (!scene.stratified() || !scene.periodic[0]) {
+      refuse("a background flow needs a stratified atmosphere (initial.stratification) and a periodic x axis");
     }
     if (scene.integrator != IntegratorType::leapfrog) {
-      flow.fail("velocity", "conveyed walls are placed at whole steps: use time.integrator = \"leapfrog\"");
+      refuse("conveyed walls are placed at whole steps: use time.integrator = \"leapfrog\"");
     }
     if (scene.density_method == DensityMethod::continuity) {
-      flow.fail("velocity", "conveyed walls carry no momentum, so the continuity density cannot see them: use sph.density = \"summation\"");
+      refuse("conveyed walls carry no momentum, so the continuity density cannot see them: use sph.density = \"summation\"");
     }
-    if (std::fabs(scene.flow_velocity) > 0.5 * scene.lattice.max_speed) {
-      flow.fail("velocity", "must stay below half of lattice.max_speed");
-    }
+    double fastest = std::fabs(scene.flow_velocity);
+    for (double u : scene.sounding.wind) fastest = std::max(fastest, std::fabs(u));
+    if (fastest > 0.5 * scene.lattice.max_speed) refuse("must stay below half of lattice.max_speed");
   }
   flow.reject_unknown_keys();
 }
@@ -523,7 +599,7 @@ void read_sponge(const SceneDocument& reader, Scene& scene) {
     scene.sponge.rate = sponge.number("rate", 0.005);  // least reflective for the T-REX ridge (docs/mountain-waves.md)
     check_positive(sponge, "rate", scene.sponge.rate);
     if (scene.sponge.rate * scene.time_step() >= 1.0) sponge.fail("rate", "rate x dt must stay below 1");
-    if (!scene.isothermal_atmosphere) sponge.fail("rate", "a sponge needs initial.stratification = \"isothermal\"");
+    if (!scene.stratified()) sponge.fail("rate", "a sponge needs initial.stratification = \"isothermal\" or \"sounding\"");
     scene.sponge.reversible = sponge.boolean("reversible", true);
   }
   sponge.reject_unknown_keys();
@@ -657,6 +733,7 @@ Scene read_scene(const toml::table& document, const std::string& source) {
   read_lattice(reader, scene);
   read_time(reader, scene);
   read_initial(reader, scene);
+  read_sounding(reader, scene);
   read_wave_mode(reader, scene);
   read_terrain(reader, scene);
   read_flow(reader, scene);
@@ -725,17 +802,22 @@ void merge_over(toml::table& base, toml::table& top) {
   }
 }
 
-// terrain.table: a CSV file of "x, h" lines (m; a header line and lines
-// starting with '#' are skipped), relative to the scene file's folder, read
-// into terrain.profile so that the scene text holds the profile (snapshots
-// keep it; a restart needs no other file). Returns whether it read one.
-bool resolve_terrain_table(toml::table& document, const std::string& source_name) {
-  toml::table* terrain = document["terrain"].as_table();
-  const toml::node* node = terrain ? terrain->get("table") : nullptr;
+// A table read from a CSV file into the scene text: [section] `file_key`
+// names a file of `fewest` to `most` numbers a line (a header line and lines
+// starting with '#' are skipped), relative to the scene file's folder; its
+// rows replace the key with `rows_key`, so that the scene text holds the
+// table (snapshots keep it; a restart needs no other file). `columns`
+// describes a line for the errors. Returns whether it read one.
+bool resolve_csv_table(toml::table& document, const std::string& source_name, const std::string& section,
+                       const std::string& file_key, const std::string& rows_key, std::size_t fewest, std::size_t most,
+                       const std::string& columns) {
+  toml::table* table = document[section].as_table();
+  const toml::node* node = table ? table->get(file_key) : nullptr;
   if (!node) return false;
-  const std::string where = node_location(*node, source_name) + ": terrain.table: ";
-  if (!node->is_string()) throw InputError(where + "must be a string: the path of a CSV file of x, h lines");
-  if (terrain->contains("profile")) throw InputError(where + "give terrain.table or terrain.profile, not both");
+  const std::string key = section + "." + file_key;
+  const std::string where = node_location(*node, source_name) + ": " + key + ": ";
+  if (!node->is_string()) throw InputError(where + "must be a string: the path of a CSV file of " + columns + " lines");
+  if (table->contains(rows_key)) throw InputError(where + "give " + key + " or " + section + "." + rows_key + ", not both");
   const std::string path = (std::filesystem::path(source_name).parent_path() / node->as_string()->get()).lexically_normal().string();
   std::error_code code;
   if (std::filesystem::file_size(path, code) > max_scene_bytes || code) {
@@ -743,31 +825,61 @@ bool resolve_terrain_table(toml::table& document, const std::string& source_name
   }
   std::ifstream file(path);
   if (!file) throw InputError(where + path + ": cannot open the file");
-  toml::array profile;
+  toml::array rows;
   int number = 0;
   bool header_allowed = true;
+  std::size_t width = 0;
   for (std::string line; std::getline(file, line);) {
     ++number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.find_first_not_of(" \t") == std::string::npos || line[line.find_first_not_of(" \t")] == '#') continue;
     std::replace(line.begin(), line.end(), ',', ' ');
     std::istringstream fields(line);
-    double x = 0, h = 0;
-    std::string rest;
-    if (!(fields >> x >> h) || (fields >> rest)) {
+    std::vector<double> values;
+    bool numbers = true;
+    for (std::string field; fields >> field;) {
+      char* end = nullptr;
+      const double value = std::strtod(field.c_str(), &end);
+      numbers &= end != field.c_str() && *end == '\0';
+      values.push_back(value);
+    }
+    const std::string at = path + ":" + std::to_string(number) + ": " + key + ": ";
+    if (!numbers || values.size() < fewest || values.size() > most) {
       if (header_allowed) {
         header_allowed = false;
         continue;
       }
-      throw InputError(path + ":" + std::to_string(number) + ": terrain.table: expected two numbers, x and h in m");
+      throw InputError(at + "expected " + columns);
     }
     header_allowed = false;
-    if (!std::isfinite(x) || !std::isfinite(h)) throw InputError(path + ":" + std::to_string(number) + ": terrain.table: not a finite number");
-    profile.push_back(toml::array{x, h});
+    if (width != 0 && values.size() != width) throw InputError(at + "every line needs the columns of the first");
+    width = values.size();
+    toml::array row;
+    for (double value : values) {
+      if (!std::isfinite(value)) throw InputError(at + "not a finite number");
+      row.push_back(value);
+    }
+    rows.push_back(std::move(row));
   }
-  terrain->erase("table");
-  terrain->insert_or_assign("profile", std::move(profile));
+  table->erase(file_key);
+  table->insert_or_assign(rows_key, std::move(rows));
   return true;
+}
+
+// The CSV tables of one scene file, read before it is merged with its base
+// or the scene over it, so that each path is relative to the file that
+// names it and a scene's table replaces its base's rows. Returns the tables
+// read ("terrain.table", "sounding.table").
+std::vector<std::string> resolve_tables(toml::table& document, const std::string& source_name) {
+  std::vector<std::string> read;
+  if (resolve_csv_table(document, source_name, "terrain", "table", "profile", 2, 2, "two numbers, x and h in m")) {
+    read.push_back("terrain.table read into terrain.profile");
+  }
+  if (resolve_csv_table(document, source_name, "sounding", "table", "levels", 2, 3,
+                        "two or three numbers, z in m, T or theta in K, U in m/s")) {
+    read.push_back("sounding.table read into sounding.levels");
+  }
+  return read;
 }
 
 std::string file_identity(const std::string& path) {
@@ -781,7 +893,7 @@ std::string file_identity(const std::string& path) {
 // document's keys override its keys. `chain`: the files being read, to
 // refuse a cycle; `bases`: the files read, outermost last.
 void resolve_base(toml::table& document, const std::string& source_name, std::vector<std::string>& chain,
-                  std::vector<std::string>& bases) {
+                  std::vector<std::string>& bases, std::vector<std::string>& tables) {
   toml::table* about = document["scene"].as_table();
   const toml::node* node = about ? about->get("base") : nullptr;
   if (!node) return;
@@ -799,8 +911,9 @@ void resolve_base(toml::table& document, const std::string& source_name, std::ve
   const std::string text = read_text_file(path, error);
   if (!error.empty()) throw InputError(where + path + ": " + error);
   toml::table base = parse_document(text, path);
+  for (const auto& table : resolve_tables(base, path)) tables.push_back(table + " (" + path + ")");
   chain.push_back(identity);
-  resolve_base(base, path, chain, bases);
+  resolve_base(base, path, chain, bases, tables);
   chain.pop_back();
   bases.push_back(path);
   about->erase("base");
@@ -821,8 +934,9 @@ toml::table resolved_document(const std::string& text, const std::string& source
     throw InputError(source_name + ": the scene is empty (no section, no key): a scene needs at least one [[fluid]] block");
   }
   std::vector<std::string> chain{file_identity(source_name)}, bases;
-  resolve_base(document, source_name, chain, bases);
-  const bool table_read = resolve_terrain_table(document, source_name);
+  std::vector<std::string> tables = resolve_tables(document, source_name);
+  resolve_base(document, source_name, chain, bases, tables);
+  const bool table_read = !tables.empty();
   // A scene with bases or a terrain table is kept as one resolved text
   // (what snapshots store), so a restart needs none of the files.
   resolved = text;
@@ -831,7 +945,7 @@ toml::table resolved_document(const std::string& text, const std::string& source
     out << "# " << source_name << " resolved";
     if (!bases.empty()) out << " over its base scenes:";
     for (auto base = bases.rbegin(); base != bases.rend(); ++base) out << ' ' << *base;
-    if (table_read) out << (bases.empty() ? "" : ";") << " terrain.table read into terrain.profile";
+    for (std::size_t i = 0; i < tables.size(); ++i) out << (bases.empty() && i == 0 ? "" : ";") << " " << tables[i];
     out << "\n" << toml::toml_formatter(document) << "\n";
     resolved = out.str();
     if (resolved.size() > max_scene_bytes) throw InputError(too_long(source_name, resolved.size()));

@@ -98,6 +98,31 @@ std::vector<std::array<double, 2>> SectionReader::pairs(const std::string& key) 
   return result;
 }
 
+std::vector<std::vector<double>> SectionReader::rows(const std::string& key, std::size_t fewest, std::size_t most,
+                                                    const std::string& shape) {
+  std::vector<std::vector<double>> result;
+  const toml::node* node = find(key);
+  if (!node) return result;
+  const toml::array* array = node->as_array();
+  if (!array) fail(key, "must be an array of " + shape + " rows");
+  for (const toml::node& item : *array) {
+    const toml::array* row = item.as_array();
+    if (!row || row->size() < fewest || row->size() > most) fail(key, "must be an array of " + shape + " rows");
+    if (!result.empty() && row->size() != result.front().size()) {
+      fail(key, "row " + std::to_string(result.size() + 1) + " has " + std::to_string(row->size()) +
+                    " numbers, the first row " + std::to_string(result.front().size()) + ": every row needs the same columns");
+    }
+    std::vector<double> numbers;
+    for (const toml::node& entry : *row) {
+      const auto number = entry.value<double>();
+      if (!number || !std::isfinite(*number)) fail(key, "row " + std::to_string(result.size() + 1) + ": must hold finite numbers");
+      numbers.push_back(*number);
+    }
+    result.push_back(std::move(numbers));
+  }
+  return result;
+}
+
 std::array<bool, 3> SectionReader::flags(const std::string& key, const std::array<bool, 3>& fallback,
                                          int dimension) {
   const toml::node* node = find(key);

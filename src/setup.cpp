@@ -91,7 +91,7 @@ void reserve_sites(const Scene& scene, std::size_t total, InitialParticles& resu
   }
   result.mass.reserve(total);
   result.kind.reserve(total);
-  if (scene.isothermal_atmosphere) result.entropy.reserve(total);
+  if (scene.stratified()) result.entropy.reserve(total);
   if (scene.hydrostatic) result.hydrostatic_pressure.reserve(total);
 }
 
@@ -153,7 +153,7 @@ void append_particle(const Scene& scene, const SiteConstants& constants, const V
     result.position[axis].push_back(x[axis]);
     if (scene.initial_velocity != InitialVelocity::rest) result.velocity[axis].push_back(v[axis]);
   }
-  if (scene.isothermal_atmosphere) {
+  if (scene.stratified()) {
     const double z = x[dim - 1];
     const double rho = scene.atmosphere_density(z);
     result.mass.push_back(rho * constants.volume * squeeze);

@@ -3,6 +3,7 @@
 // frequency N = g / sqrt(cp T0).
 #include "helpers.hpp"
 #include "revsph/atmosphere/conveyor.hpp"
+#include "revsph/atmosphere/sounding.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -38,6 +39,152 @@ TEST_CASE("the isothermal atmosphere has T0 = 250 K and N = 0.0196 1/s from its 
   MESSAGE("interior: max |T - 250 K| = " << worst_temperature << " K, N = " << buoyancy_frequency << " 1/s");
   CHECK(worst_temperature < 2.5); // 1% of T0: SPH density of the initial lattice against the exact profile
   CHECK(buoyancy_frequency == doctest::Approx(9.81 / std::sqrt(1004.675 * 250.0)).epsilon(0.02));
+}
+
+// The lower layers of the US Standard Atmosphere 1976 (T in K), as in
+// cases/common/standard_atmosphere.toml.
+Sounding standard_atmosphere() {
+  Sounding sounding;
+  sounding.enabled = true;
+  sounding.height = {0.0, 11000.0, 20000.0, 32000.0};
+  sounding.value = {288.15, 216.65, 216.65, 228.65};
+  sounding.ground_pressure = 101325.0;
+  sounding.prepare(9.81, 287.05, 1.4, 1.0e5);
+  return sounding;
+}
+
+// |dp/dz + rho g| / (rho g) at z by central differences 1 m apart.
+double hydrostatic_residual(const Sounding& sounding, double z, double temperature_offset = 0.0) {
+  const double dp_dz = (sounding.pressure(z + 1.0) - sounding.pressure(z - 1.0)) / 2.0;
+  const double rho = sounding.pressure(z) / (sounding.gas_constant * (sounding.temperature(z) + temperature_offset));
+  return std::fabs(dp_dz + rho * sounding.gravity) / (rho * sounding.gravity);
+}
+
+TEST_CASE("a sounding is hydrostatic in closed form, continuous at its levels, and the isothermal profile as a special case") {
+  const Sounding standard = standard_atmosphere();
+  double worst = 0;
+  for (double z = -2500.0; z <= 29000.0; z += 250.0) {
+    if (std::fmod(z, 1000.0) == 0.0) continue; // the kinks at the levels
+    worst = std::max(worst, hydrostatic_residual(standard, z));
+  }
+  MESSAGE("standard atmosphere: largest |dp/dz + rho g| / (rho g) = " << worst);
+  CHECK(worst < 1e-6); // the central difference's own error, of order (1 m / H)^2
+  // The control: the same pressure with a density 1 K off is not in balance.
+  CHECK(hydrostatic_residual(standard, 5500.0, 1.0) > 3e-3);
+  // The textbook forms: p_s (T/T_s)^(g/(R Gamma)) in the troposphere, then exp(-g dz/(R T)) in the isothermal layer.
+  const double tropopause = 101325.0 * std::pow(216.65 / 288.15, 9.81 / (287.05 * 0.0065));
+  CHECK(standard.pressure(11000.0) == doctest::Approx(tropopause).epsilon(1e-13));
+  CHECK(standard.pressure(15000.0) == doctest::Approx(tropopause * std::exp(-9.81 * 4000.0 / (287.05 * 216.65))).epsilon(1e-13));
+  CHECK(standard.temperature(5500.0) == doctest::Approx(288.15 - 0.0065 * 5500.0).epsilon(1e-15));
+  for (double level : {11000.0, 20000.0}) {
+    CHECK(standard.pressure(std::nextafter(level, 0.0)) == doctest::Approx(standard.pressure(level)).epsilon(1e-14));
+  }
+  // Beyond the levels the end values hold: isothermal at 288.15 K below the ground.
+  CHECK(standard.pressure(-1000.0) == doctest::Approx(101325.0 * std::exp(9.81 * 1000.0 / (287.05 * 288.15))).epsilon(1e-13));
+  // N^2 = (g/T)(dT/dz + g/cp): 0.0105 1/s at the ground, 0.0211 1/s in the isothermal stratosphere.
+  const double cp = 1.4 * 287.05 / 0.4;
+  CHECK(standard.buoyancy_frequency_squared(0.0) == doctest::Approx(9.81 / 288.15 * (-0.0065 + 9.81 / cp)).epsilon(1e-12));
+  CHECK(standard.buoyancy_frequency_squared(15000.0) == doctest::Approx(9.81 * 9.81 / (cp * 216.65)).epsilon(1e-12));
+
+  // A constant-T table is the isothermal atmosphere of a scene.
+  const Scene isothermal = case_scene("atmosphere_rest");
+  Sounding flat;
+  flat.height = {0.0, 30000.0};
+  flat.value = {250.0, 250.0};
+  flat.ground_pressure = isothermal.atmosphere_pressure(0.0);
+  flat.prepare(9.81, 287.05, 1.4, 1.0e5);
+  for (double z : {-2000.0, 0.0, 7000.0, 26000.0}) {
+    CHECK(flat.pressure(z) == doctest::Approx(isothermal.atmosphere_pressure(z)).epsilon(1e-13));
+    CHECK(flat.density(z) == doctest::Approx(isothermal.atmosphere_density(z)).epsilon(1e-13));
+  }
+
+  // A constant-theta table is the adiabatic atmosphere: dT/dz = -g/cp, N = 0.
+  Sounding neutral;
+  neutral.potential = true;
+  neutral.height = {0.0, 30000.0};
+  neutral.value = {300.0, 300.0};
+  neutral.ground_pressure = 1.0e5;
+  neutral.prepare(9.81, 287.05, 1.4, 1.0e5);
+  CHECK(neutral.temperature(0.0) == doctest::Approx(300.0).epsilon(1e-15));
+  CHECK(neutral.temperature(8000.0) - neutral.temperature(2000.0) == doctest::Approx(-9.81 / cp * 6000.0).epsilon(1e-10));
+  CHECK(neutral.buoyancy_frequency_squared(5000.0) == 0.0);
+  // A theta table with a slope: hydrostatic too.
+  Sounding stable;
+  stable.potential = true;
+  stable.height = {0.0, 11000.0, 26000.0};
+  stable.value = {288.0, 330.0, 600.0};
+  stable.prepare(9.81, 287.05, 1.4, 1.0e5);
+  worst = 0;
+  for (double z = 250.0; z <= 25750.0; z += 500.0) worst = std::max(worst, hydrostatic_residual(stable, z));
+  CHECK(worst < 1e-6);
+  CHECK(stable.buoyancy_frequency_squared(5000.0) == doctest::Approx(9.81 * (42.0 / 11000.0) / (288.0 + 42.0 * 5.0 / 11.0)));
+}
+
+TEST_CASE("a sounding atmosphere at rest: its particles carry T(z) and N of both layers, and it stays at rest") {
+  // The standard atmosphere in the 20 km channel, no wind, dr = 500 m.
+  const std::string levels = "sounding.levels=[[0.0, 288.15], [11000.0, 216.65], [20000.0, 216.65], [32000.0, 228.65]]";
+  auto engine = make_engine(case_scene("sounding_jet", {levels}));
+  const StateRecord state = engine->export_state();
+  const Sounding standard = standard_atmosphere();
+  double worst_temperature = 0;
+  // ln(theta) against z in each layer, away from the walls and the tropopause.
+  struct Fit {
+    double n = 0, z = 0, ln = 0, zz = 0, zln = 0;
+    void add(double height, double value) {
+      n += 1, z += height, ln += value, zz += height * height, zln += height * value;
+    }
+    double slope() const { return (n * zln - z * ln) / (n * zz - z * z); }
+  } troposphere, stratosphere;
+  for (std::size_t i = 0; i < state.size(); ++i) {
+    const double z = state.x[1][i];
+    if (state.kind[i] != 0 || z < 3000.0 || z > 23000.0) continue;
+    worst_temperature = std::max(worst_temperature, std::fabs(state.temperature[i] - standard.temperature(z)));
+    if (z > 4000.0 && z < 9000.0) troposphere.add(z, std::log(state.potential_temperature[i]));
+    if (z > 13000.0 && z < 19000.0) stratosphere.add(z, std::log(state.potential_temperature[i]));
+  }
+  const double n_troposphere = std::sqrt(9.81 * troposphere.slope()), n_stratosphere = std::sqrt(9.81 * stratosphere.slope());
+  MESSAGE("interior: max |T - T(z)| = " << worst_temperature << " K; N " << n_troposphere << " and " << n_stratosphere << " 1/s");
+  CHECK(worst_temperature < 0.05);
+  // The sounding's N at 6.5 km (the middle of the fit) and in the isothermal layer.
+  CHECK(n_troposphere == doctest::Approx(std::sqrt(standard.buoyancy_frequency_squared(6500.0))).epsilon(0.01));
+  CHECK(n_stratosphere == doctest::Approx(std::sqrt(standard.buoyancy_frequency_squared(15000.0))).epsilon(0.01));
+  engine->advance(500);
+  MESSAGE("after 500 steps at rest: max speed " << engine->max_speed() << " m/s");
+  CHECK(engine->max_speed() < 1e-4); // 3.6e-5 m/s: the relaxation's 3000 steps leave 1.4e-5
+  CHECK(roundtrip(*engine, 200).exact);
+}
+
+TEST_CASE("a sounding's wind: U(z) at t = 0, the sponge relaxing toward it, walls conveyed at the ground wind, bit-reversible") {
+  // trex_sounding on a 60 km channel at dr = 1 km.
+  const Scene scene = case_scene("trex_sounding", {"domain.size=[60000.0,26000.0]", "terrain.crest=30000.0",
+                                                   "terrain.half_width=4000.0", "particles.spacing=1000.0",
+                                                   "initial.relaxation_steps=200"});
+  auto engine = make_engine(scene);
+  const StateRecord start = engine->export_state();
+  double worst = 0, ground_wall_speed = 0;
+  for (std::size_t i = 0; i < start.size(); ++i) {
+    if (start.kind[i] == 0) worst = std::max(worst, std::fabs(start.v[0][i] - scene.sounding.wind_at(start.x[1][i])));
+  }
+  MESSAGE("t = 0: largest |u - U(z)| = " << worst << " m/s");
+  CHECK(worst < 1e-2); // the relaxation's residual, on the wind's 15-35 m/s
+  const auto ground_walls = [](const StateRecord& state) {
+    std::map<std::uint32_t, double> x;
+    for (std::size_t i = 0; i < state.size(); ++i) {
+      if (state.kind[i] == 1 && state.x[1][i] < 13000.0) x[static_cast<std::uint32_t>(i)] = state.x[0][i];
+    }
+    return x;
+  };
+  const auto before = ground_walls(start);
+  CHECK(roundtrip(*engine, 150).exact); // the sponge reaches from 19 km to the lid
+  engine->advance(100);
+  const auto after = ground_walls(engine->export_state());
+  REQUIRE(after.size() == before.size());
+  for (const auto& [id, x] : before) {
+    double moved = after.at(id) - x;
+    if (moved < 0) moved += scene.size[0];
+    ground_wall_speed = std::max(ground_wall_speed, moved / (100.0 * scene.time_step()));
+  }
+  CHECK(ground_wall_speed == doctest::Approx(15.0).epsilon(1e-6));
 }
 
 TEST_CASE("the atmosphere's free run is bit-reversible") {

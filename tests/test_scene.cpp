@@ -45,6 +45,16 @@ std::string error_of(const std::string& text, const std::vector<std::string>& ov
   return "";
 }
 
+// The one-line error of a scene file, or "" when it parses.
+std::string file_error_of(const std::string& path) {
+  try {
+    parse_scene_file(path, {});
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "";
+}
+
 std::string replace(std::string text, const std::string& from, const std::string& to) {
   auto at = text.find(from);
   REQUIRE(at != std::string::npos);
@@ -54,6 +64,13 @@ std::string replace(std::string text, const std::string& from, const std::string
 void check_one_line(const std::string& message) {
   CHECK_FALSE(message.empty());
   CHECK(message.find('\n') == std::string::npos);
+}
+
+// A scene text with these overrides is refused with one line that holds `expected`.
+void check_refused(const std::string& text, const std::vector<std::string>& overrides, const std::string& expected) {
+  const std::string message = error_of(text, overrides);
+  check_one_line(message);
+  CHECK_MESSAGE(message.find(expected) != std::string::npos, message);
 }
 
 } // namespace
@@ -134,7 +151,7 @@ TEST_CASE("a sound wave needs a periodic first axis, named at its line") {
 TEST_CASE("density matching needs the atmosphere it matches") {
   const std::string message = error_of(good + "[initial]\ndensity_matching_sweeps = 10\n");
   check_one_line(message);
-  CHECK(message == "scene.toml:23: initial.density_matching_sweeps: needs initial.stratification = \"isothermal\" (the profile it matches)");
+  CHECK(message == "scene.toml:23: initial.density_matching_sweeps: needs initial.stratification = \"isothermal\" or \"sounding\" (the profile it matches)");
 }
 
 TEST_CASE("wall layers too few for the kernel support are refused") {
@@ -294,9 +311,7 @@ TEST_CASE("lateral zones: a periodic channel, clear of the crest, one reversibil
   CHECK(zoned.lateral_zones.damping_rate(40000.0) == 0.0);
   CHECK_FALSE(parse_scene_text(trex, "trex.toml", {}).lateral_zones.enabled);
   auto refused = [&](const std::vector<std::string>& overrides, const std::string& expected) {
-    const std::string message = error_of(trex, overrides);
-    check_one_line(message);
-    CHECK_MESSAGE(message.find(expected) != std::string::npos, message);
+    check_refused(trex, overrides, expected);
   };
   refused({"lateral_zones.width=20000.0", "terrain.crest=30000.0"}, "lateral_zones.width: the zones reach within two terrain half widths of the crest");
   refused({"lateral_zones.width=120000.0", "terrain.crest=0.0"}, "lateral_zones.width: must lie in (0, a quarter of domain.size along x)");
@@ -372,7 +387,7 @@ TEST_CASE("a scene builds on a base scene: its keys override the base's, errors 
 }
 
 TEST_CASE("the atmosphere scenes share one base: beta is one edit") {
-  for (const char* name : {"atmosphere_rest", "gravity_wave_modes", "trex_baseline", "trex_reversible"}) {
+  for (const char* name : {"atmosphere_rest", "gravity_wave_modes", "trex_baseline", "trex_reversible", "sounding_jet", "trex_sounding"}) {
     CAPTURE(name);
     const Scene scene = revsph::testing::case_scene(name);
     CHECK(scene.background_pressure_fraction == 0.995);
@@ -413,9 +428,7 @@ TEST_CASE("terrain shapes: Agnesi, Gaussian, ripples on a hill, and a table, wit
   CHECK(tabled.elevation(-350000.0) == 25.0);
 
   auto refused = [&](const std::vector<std::string>& overrides, const std::string& expected) {
-    const std::string message = error_of(trex, overrides);
-    check_one_line(message);
-    CHECK_MESSAGE(message.find(expected) != std::string::npos, message);
+    check_refused(trex, overrides, expected);
   };
   refused({"terrain.shape=\"cone\""}, "terrain.shape: unknown shape 'cone' (agnesi, gaussian, ripples, table)");
   refused({"terrain.shape=\"ripples\""}, "terrain.ripple_wavelength: must be positive");
@@ -435,6 +448,64 @@ TEST_CASE("terrain shapes: Agnesi, Gaussian, ripples on a hill, and a table, wit
           "must stay below half the wall-layer depth");
 }
 
+TEST_CASE("a sounding: T or theta with an optional wind, from the scene or a CSV file, with its errors") {
+  const std::string jet = parse_scene_file((std::filesystem::path(REVSPH_CASES_DIR) / "sounding_jet.toml").string(), {}).source_text;
+  const Scene scene = parse_scene_text(jet, "jet.toml", {});
+  CHECK(scene.sounding.enabled);
+  CHECK(scene.stratified());
+  CHECK(scene.has_flow());
+  CHECK(scene.sounding.wind_at(5500.0) == 25.0);
+  CHECK(scene.background_flow().at(15500.0) == 25.0);
+  // dt from the warmest level's sound speed: c = sqrt(1.4 x 287.05 x 288.15 K).
+  CHECK(scene.time_step() == doctest::Approx(0.1 * 2500.0 / std::sqrt(1.4 * 287.05 * 288.15)).epsilon(1e-15));
+  const std::string no_wind = "sounding.levels=[[0.0, 288.15], [30000.0, 216.65]]";
+  CHECK(!parse_scene_text(jet, "jet.toml", {no_wind}).has_flow());
+  CHECK(parse_scene_text(jet, "jet.toml", {no_wind, "flow.velocity=12.0"}).background_flow().at(3000.0) == 12.0);
+
+  auto refused = [&](const std::vector<std::string>& overrides, const std::string& expected) {
+    check_refused(jet, overrides, expected);
+  };
+  refused({"sounding.levels=[[0.0, 288.15]]"}, "sounding.levels: a sounding needs at least two levels");
+  refused({"sounding.levels=[[0.0, 288.15], [11000.0, 216.65]]"}, "sounding.levels: the levels must span the gas");
+  refused({"sounding.levels=[[10.0, 288.15], [30000.0, 216.65]]"}, "sounding.levels: the levels must span the gas");
+  refused({"sounding.levels=[[0.0, 288.15], [0.0, 250.0], [30000.0, 216.65]]"}, "level 2: z must increase");
+  refused({"sounding.levels=[[0.0, 288.15], [30000.0, 0.0]]"}, "level 2: T must be positive");
+  refused({"sounding.levels=[[0.0, 288.15, 10.0], [30000.0, 216.65]]"}, "row 2 has 2 numbers, the first row 3");
+  refused({"sounding.levels=[[0.0, 288.15, 10.0, 1.0], [30000.0, 216.65, 1.0, 1.0]]"}, "must be an array of [z, T] or [z, T, U] rows");
+  refused({"sounding.variable=\"theta\""}, "sounding.variable: unknown variable 'theta' (temperature, potential_temperature)");
+  refused({"sounding.ground_pressure=0.0"}, "sounding.ground_pressure: must be positive");
+  refused({"flow.velocity=10.0"}, "flow.velocity: the sounding's wind column gives U(z): leave flow.velocity out");
+  refused({"sounding.levels=[[0.0, 288.15, 60.0], [30000.0, 216.65, 1.0]]"}, "sounding.levels: must stay below half of lattice.max_speed");
+  refused({"initial.temperature=250.0"}, "initial.temperature: the sounding gives the temperature");
+  refused({"material.density=1.2"}, "material.density: the sounding gives the density");
+  refused({"initial.stratification=\"isothermal\""}, "a [sounding] needs initial.stratification = \"sounding\"");
+  refused({"initial.stratification=\"layered\""}, "unknown stratification 'layered' (none, isothermal, sounding)");
+  // theta falling fast enough that the pressure reaches zero inside the box.
+  refused({"sounding.variable=\"potential_temperature\"", "sounding.levels=[[0.0, 300.0], [30000.0, 10.0]]"},
+          "the pressure of this theta profile reaches zero below the top of the box");
+  // sounding.table: a CSV file read into sounding.levels, relative to the
+  // scene file that names it; it replaces the base scene's levels.
+  const auto folder = std::filesystem::temp_directory_path() / ("revsph_sounding_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(folder);
+  const std::string scene_path = (folder / "jet.toml").string();
+  std::ofstream(scene_path) << "[scene]\nbase = \"" << (std::filesystem::path(REVSPH_CASES_DIR) / "sounding_jet.toml").string()
+                            << "\"\n[sounding]\ntable = \"jet.csv\"\n";
+  std::ofstream(folder / "jet.csv") << "z, T, U\n# a jet of 40 m/s\n0, 288.15, 15\n11000, 216.65, 40\r\n32000, 228.65, 15\n";
+  const Scene tabled = parse_scene_file(scene_path, {});
+  CHECK(tabled.sounding.height.size() == 3);
+  CHECK(tabled.sounding.wind_at(11000.0) == 40.0);
+  CHECK(tabled.source_text.find("jet.csv") == std::string::npos);
+  std::filesystem::remove(folder / "jet.csv");
+  const Scene again = parse_scene_text(tabled.source_text, scene_path, {}); // the snapshot's text, the CSV gone
+  CHECK(again.sounding.wind == tabled.sounding.wind);
+  CHECK(again.canonical_text == tabled.canonical_text);
+  std::ofstream(folder / "jet.csv") << "z, T, U\n0, 288.15, 15\n11000, 216.65\n32000, 228.65, 15\n";
+  CHECK(file_error_of(scene_path) == (folder / "jet.csv").string() + ":3: sounding.table: every line needs the columns of the first");
+  std::ofstream(folder / "jet.csv") << "z, T, U\n0, 288.15, 15\n11000, warm, 3\n32000, 228.65, 15\n";
+  CHECK(file_error_of(scene_path) == (folder / "jet.csv").string() + ":3: sounding.table: expected two or three numbers, z in m, T or theta in K, U in m/s");
+  std::filesystem::remove_all(folder);
+}
+
 TEST_CASE("terrain.table: a CSV file read into the scene, so a snapshot needs no other file; errors name the file and line") {
   const auto folder = std::filesystem::temp_directory_path() / ("revsph_terrain_" + std::to_string(::getpid()));
   std::filesystem::create_directories(folder);
@@ -452,20 +523,9 @@ TEST_CASE("terrain.table: a CSV file read into the scene, so a snapshot needs no
   CHECK(again.canonical_text == scene.canonical_text);
 
   std::ofstream(folder / "ridge.csv") << "x, h\n0, 10\n200000, 100, 3\n400000, 10\n";
-  std::string message;
-  try {
-    parse_scene_file(scene_path, {});
-  } catch (const InputError& error) {
-    message = error.what();
-  }
-  CHECK(message == (folder / "ridge.csv").string() + ":3: terrain.table: expected two numbers, x and h in m");
+  CHECK(file_error_of(scene_path) == (folder / "ridge.csv").string() + ":3: terrain.table: expected two numbers, x and h in m");
   std::filesystem::remove(folder / "ridge.csv");
-  try {
-    parse_scene_file(scene_path, {});
-    message.clear();
-  } catch (const InputError& error) {
-    message = error.what();
-  }
+  const std::string message = file_error_of(scene_path);
   CHECK(message.find(":5: terrain.table: ") != std::string::npos);
   CHECK(message.find("ridge.csv: cannot read the file") != std::string::npos);
   std::filesystem::remove_all(folder);

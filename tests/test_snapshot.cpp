@@ -377,7 +377,7 @@ TEST_CASE("the picture of a mountain scene is a window around the crest, stretch
   CHECK(full.lower[0] == doctest::Approx(200000.0 - 60000.0)); // six half-widths either side of the crest
   CHECK(full.upper[0] == doctest::Approx(200000.0 + 60000.0));
   CHECK(full.exaggeration == 2.0);
-  CHECK(full.flow_velocity == 20.0);
+  CHECK(full.flow.at(5000.0) == 20.0);
   const PictureFrame plain = picture_frame(case_scene("dam_break_coarse"));
   CHECK(plain.exaggeration == 1.0);
   CHECK(plain.lower[0] == case_scene("dam_break_coarse").box_lower()[0]);

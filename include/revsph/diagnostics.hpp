@@ -19,16 +19,16 @@
 
 namespace revsph {
 
-// |p|^2 of fluid slot a in (kg m/s)^2, relative to a background flow U along
-// x (0: the plain momentum). The drift's speed check, max_speed and the
+// |p|^2 of fluid slot a in (kg m/s)^2, relative to a background flow U (or
+// U(z)) along x (none: the plain momentum). The drift's speed check, max_speed and the
 // stop's "most energetic particle" all read it.
 template <int Dim, class Number>
-double momentum_squared(const LatticeState<Dim, Number>& state, std::size_t a, double flow_velocity = 0.0) {
+double momentum_squared(const LatticeState<Dim, Number>& state, std::size_t a, const BackgroundFlow& flow = {}) {
   using Traits = NumberTraits<Number>;
   double p2 = 0;
   for (int axis = 0; axis < Dim; ++axis) {
     double p = Traits::to_double(state.particles.momentum[axis][a]) * state.momentum_quantum;
-    if (axis == 0 && flow_velocity != 0.0) p -= state.particles.mass[a] * flow_velocity;
+    if (axis == 0 && flow.active()) p -= state.particles.mass[a] * flow.at_particle<Dim>(state, a);
     p2 += p * p;
   }
   return p2;
@@ -69,11 +69,11 @@ double fluid_mass_of(const LatticeState<Dim, Number>& state) {
 
 // Largest fluid speed relative to the background flow, m/s.
 template <int Dim, class Number>
-double max_speed_of(const LatticeState<Dim, Number>& state, double flow_velocity) {
+double max_speed_of(const LatticeState<Dim, Number>& state, const BackgroundFlow& flow) {
   double largest = 0;
   for (std::size_t a = 0; a < state.size(); ++a) {
     if (state.particles.kind[a] != Kind::fluid) continue;
-    largest = std::max(largest, std::sqrt(momentum_squared(state, a, flow_velocity)) / state.particles.mass[a]);
+    largest = std::max(largest, std::sqrt(momentum_squared(state, a, flow)) / state.particles.mass[a]);
   }
   return largest;
 }

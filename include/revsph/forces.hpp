@@ -46,8 +46,12 @@ public:
     for (int axis = 0; axis < Dim; ++axis) gravity[axis] = scene.gravity[axis];
     if (scene.background_pressure_fraction != 0.0) {
       background.fraction = scene.background_pressure_fraction;
-      background.ground_pressure = scene.atmosphere_pressure(0.0);
-      background.inverse_scale_height = 1.0 / scene.scale_height();
+      if (scene.sounding.enabled) {
+        background.sounding = std::make_shared<const Sounding>(scene.sounding);
+      } else {
+        background.ground_pressure = scene.atmosphere_pressure(0.0);
+        background.inverse_scale_height = 1.0 / scene.scale_height();
+      }
     }
   }
 

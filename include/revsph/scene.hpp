@@ -6,6 +6,7 @@
 #include "revsph/integrator.hpp"
 #include "revsph/kernels.hpp"
 #include "revsph/lattice.hpp"
+#include "revsph/atmosphere/sounding.hpp"
 #include "revsph/atmosphere/terrain.hpp"
 #include "revsph/atmosphere/wave_mode.hpp"
 
@@ -118,6 +119,11 @@ struct Scene {
   // K = P(z) / rho(z)^gamma, so a displaced parcel keeps its theta.
   bool isothermal_atmosphere = false;
   double temperature = 250.0;        // K
+  // Or the atmosphere of a sounding ([initial] stratification =
+  // "sounding", [sounding]): T or theta and optionally U from a table of
+  // levels, hydrostatic (atmosphere/sounding.hpp). Masses and K as for the
+  // isothermal atmosphere, from its rho(z) and P(z).
+  Sounding sounding;
   // Damped steps before t = 0 that bring the particles to the discrete
   // equilibrium of the actual SPH forces (setup only; irreversible).
   long long relaxation_steps = 0;
@@ -132,12 +138,12 @@ struct Scene {
   // relaxation (isothermal atmosphere only).
   WaveMode wave_mode;
 
-  // [terrain], [flow], [sponge]: the mountain-wave scenes (isothermal
+  // [terrain], [flow], [sponge]: the mountain-wave scenes (a stratified
   // atmosphere only). The flow U along x starts impulsively at t = 0, after
   // the relaxation; the wall particles under the ground are conveyed with it
   // along the terrain (positions a function of time: still reversible).
   Terrain terrain;
-  double flow_velocity = 0.0; // U, m/s
+  double flow_velocity = 0.0; // U, m/s (uniform; a sounding's wind column gives U(z) instead)
   Sponge sponge;
   // [lateral_zones]: relaxation toward U at the periodic channel's ends.
   LateralZones lateral_zones;
@@ -160,7 +166,12 @@ struct Scene {
   double signal_speed() const; // m/s, the sound speed (gas: sqrt(gamma P / rho))
   double scale_height() const; // m, R T / g of the isothermal atmosphere
   double buoyancy_frequency() const; // 1/s, N = g / sqrt(cp T) of the isothermal atmosphere
-  // Density and pressure of the isothermal atmosphere at height z (m).
+  // An atmosphere: isothermal or from a sounding.
+  bool stratified() const { return isothermal_atmosphere || sounding.enabled; }
+  // A background flow: flow.velocity, or a sounding's wind column.
+  bool has_flow() const { return flow_velocity != 0.0 || sounding.has_wind(); }
+  BackgroundFlow background_flow() const;
+  // Density and pressure of the atmosphere (isothermal or the sounding's) at height z (m).
   double atmosphere_density(double z) const;
   double atmosphere_pressure(double z) const;
   double min_particle_mass() const;

@@ -26,6 +26,10 @@ public:
   std::array<bool, 3> flags(const std::string& key, const std::array<bool, 3>& fallback, int dimension);
   // An array of [a, b] pairs of finite numbers (empty when the key is absent).
   std::vector<std::array<double, 2>> pairs(const std::string& key);
+  // An array of rows of finite numbers, every row `fewest` to `most` long
+  // and all of one length, `shape` naming a row in the error ("[z, T, U]").
+  std::vector<std::vector<double>> rows(const std::string& key, std::size_t fewest, std::size_t most,
+                                        const std::string& shape);
 
   // Throws for the first key present in the table that no read asked for.
   void reject_unknown_keys() const;

@@ -54,7 +54,7 @@ public:
     ensure_forces();
     return energy_of(state_, forces_);
   }
-  double max_speed() const override { return max_speed_of(state_, atmosphere_.flow_velocity); }
+  double max_speed() const override { return max_speed_of(state_, atmosphere_.flow); }
   double max_speed_seen() const override { return max_speed_seen_; }
   DissipationReport dissipation() const override { return atmosphere_.reversible_damping.report(); }
   double wave_mode_amplitude() const override {
@@ -201,7 +201,7 @@ void Simulation<Dim, Number>::drift(double fraction, int sign) {
       if (particles.kind[a] != Kind::fluid) continue;
       const double scale = drift_scale / particles.mass[a];
       const double mass = particles.mass[a];
-      largest_squared = std::max(largest_squared, momentum_squared(state_, a, atmosphere_.flow_velocity) / (mass * mass));
+      largest_squared = std::max(largest_squared, momentum_squared(state_, a, atmosphere_.flow) / (mass * mass));
       for (int axis = 0; axis < Dim; ++axis) {
         Number d{}, q{};
         if (!displacement(a, axis, scale, d) || !Traits::add(particles.position[axis][a], d, q)) {

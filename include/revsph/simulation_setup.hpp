@@ -29,9 +29,11 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
   }
   substep_ = substeps(scene.integrator);
   kick_scale_ = kick_scales(scene.integrator);
+  if (scene.sounding.enabled) info_.terms.push_back(describe_sounding(scene.sounding, scene.size[Dim - 1]));
   if (forces_.background.active()) {
     std::ostringstream text;
-    text << "well-balanced: " << forces_.background.fraction << " of the isothermal background pressure subtracted in the pair force";
+    text << "well-balanced: " << forces_.background.fraction << " of the " << (scene.sounding.enabled ? "sounding's" : "isothermal")
+         << " background pressure subtracted in the pair force";
     info_.terms.push_back(text.str());
   }
 
@@ -74,9 +76,9 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
   if (scene.relaxation_steps > 0 && start == EngineStart::fresh) relax(scene.relaxation_steps, scene.relaxation_damping);
   if (scene.wave_mode.enabled) info_.setup_steps.push_back(excite_wave_mode(state_, scene));
   if (scene.terrain.enabled) info_.terms.push_back(describe_terrain(scene.terrain, name_of(scene.terrain.shape)));
-  if (scene.flow_velocity != 0.0) {
+  if (scene.has_flow()) {
     info_.terms.push_back(start_flow(state_, scene));
-    atmosphere_.flow_velocity = scene.flow_velocity;
+    atmosphere_.flow = scene.background_flow();
     atmosphere_.walls_moving = scene.terrain.enabled;
   }
   // The floor: 1e-6 M c^2, about the internal energy of a 0.1% compression

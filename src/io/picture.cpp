@@ -186,7 +186,7 @@ std::string field_label(const std::string& field) {
   return "kind (0 fluid, 1 wall)";
 }
 
-double field_value(const StateRecord& state, const std::string& field, std::size_t i, double flow_velocity) {
+double field_value(const StateRecord& state, const std::string& field, std::size_t i, const BackgroundFlow& flow) {
   if (field == "speed") {
     double s2 = 0;
     for (int axis = 0; axis < state.dimension; ++axis) s2 += state.v[axis][i] * state.v[axis][i];
@@ -195,7 +195,7 @@ double field_value(const StateRecord& state, const std::string& field, std::size
   if (field == "rho") return state.density[i];
   if (field == "P") return state.pressure[i];
   if (field == "w") return state.v[1][i];
-  if (field == "u_minus_U") return state.v[0][i] - flow_velocity;
+  if (field == "u_minus_U") return state.v[0][i] - flow.at(state.x[state.dimension - 1][i]);
   return state.kind[i];
 }
 
@@ -214,7 +214,7 @@ std::pair<double, double> colour_range(const StateRecord& state, const std::stri
   for (std::size_t i = 0; i < state.size(); ++i) {
     if (state.kind[i] != 0 && field != "kind") continue;
     if (state.x[0][i] < frame.lower[0] || state.x[0][i] > frame.upper[0]) continue;
-    const double value = field_value(state, field, i, frame.flow_velocity);
+    const double value = field_value(state, field, i, frame.flow);
     low = std::min(low, value);
     high = std::max(high, value);
   }
@@ -240,7 +240,7 @@ PictureFrame picture_frame(const Scene& scene) {
   PictureFrame frame;
   frame.lower = scene.box_lower();
   frame.upper = scene.box_upper();
-  frame.flow_velocity = scene.flow_velocity;
+  frame.flow = scene.background_flow();
   if (scene.terrain.enabled) {
     const double half = std::min(0.5 * scene.size[0], 6.0 * scene.terrain.half_width);
     frame.lower[0] = scene.terrain.crest - half;
@@ -278,7 +278,7 @@ void draw_particles(Canvas& canvas, const Plot& plot, const StateRecord& state, 
   for (std::size_t i = 0; i < state.size(); ++i) {
     if (!plot.shows(state.x[0][i])) continue;
     const bool wall = state.kind[i] != 0;
-    const Rgb c = wall && field != "kind" ? Rgb{150, 150, 150} : colour_of(field_value(state, field, i, plot.frame.flow_velocity));
+    const Rgb c = wall && field != "kind" ? Rgb{150, 150, 150} : colour_of(field_value(state, field, i, plot.frame.flow));
     const int px = plot.column(state.x[0][i]), py = plot.row(state.x[1][i]);
     for (int dy = -radius_y; dy <= radius_y; ++dy) {
       for (int dx = -radius_x; dx <= radius_x; ++dx) {

@@ -29,24 +29,24 @@ struct Atmosphere {
   Sponge sponge;
   LateralZones lateral_zones;
   ReversibleDamping<Dim, Number> reversible_damping; // enabled when the damping is reversible
-  double flow_velocity = 0.0; // U, m/s; 0 until the flow starts
+  BackgroundFlow flow; // U or U(z); none until the flow starts
 
   // A sponge or lateral zones (the buffers may also serve the pair viscosity alone).
   bool damping() const { return sponge.enabled || lateral_zones.enabled; }
   void after_drift(LatticeState<Dim, Number>& state, long long walls_signed_step, double dt) const {
-    if (walls_moving) walls.place(state, flow_velocity, walls_signed_step, dt);
+    if (walls_moving) walls.place(state, flow.at(0.0), walls_signed_step, dt);
   }
   void before_step(LatticeState<Dim, Number>& state, int direction, FailureSlot& failure, long long step) {
-    if (direction < 0 && damping()) reversible_damping.apply(state, flow_velocity, true, false, failure, step);
+    if (direction < 0 && damping()) reversible_damping.apply(state, flow, true, false, failure, step);
   }
   // Takes back before_step (the step after it failed).
   void undo_before_step(LatticeState<Dim, Number>& state, int direction, FailureSlot& failure, long long step) {
-    if (direction < 0 && damping()) reversible_damping.apply(state, flow_velocity, true, true, failure, step);
+    if (direction < 0 && damping()) reversible_damping.apply(state, flow, true, true, failure, step);
   }
   void after_step(LatticeState<Dim, Number>& state, double dt, int direction, FailureSlot& failure, long long step) {
     if (!damping()) return;
-    if (!reversible_damping.enabled()) apply_irreversible_damping(state, sponge, lateral_zones, flow_velocity, dt);
-    else if (direction > 0) reversible_damping.apply(state, flow_velocity, false, false, failure, step);
+    if (!reversible_damping.enabled()) apply_irreversible_damping(state, sponge, lateral_zones, flow, dt);
+    else if (direction > 0) reversible_damping.apply(state, flow, false, false, failure, step);
   }
 };
 

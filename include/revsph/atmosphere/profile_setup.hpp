@@ -56,21 +56,24 @@ std::string match_profile_density(LatticeState<Dim, Number>& state, const Forces
   return text.str();
 }
 
-// Impulsive start at t = 0: every gas particle gains m U along x. Returns
-// the line `info` prints.
+// Impulsive start at t = 0: every gas particle gains m U along x, U(z) at
+// its height for a sounding's wind. Returns the line `info` prints.
 template <int Dim, class Number>
 std::string start_flow(LatticeState<Dim, Number>& state, const Scene& scene) {
   using Traits = NumberTraits<Number>;
   auto& particles = state.particles;
+  const BackgroundFlow flow = scene.background_flow();
   for (std::size_t a = 0; a < state.size(); ++a) {
     if (particles.kind[a] != Kind::fluid) continue;
     Number& p = particles.momentum[0][a];
-    if (!Traits::from_real(Traits::to_double(p) + particles.mass[a] * scene.flow_velocity / state.momentum_quantum, p)) {
+    if (!Traits::from_real(Traits::to_double(p) + particles.mass[a] * flow.at_particle<Dim>(state, a) / state.momentum_quantum, p)) {
       throw InputError(scene.source_path + ": flow.velocity: the flow's momentum does not fit the lattice");
     }
   }
   std::ostringstream text;
-  text << "flow: U = " << scene.flow_velocity << " m/s along x from t = 0 (impulsive)"
+  if (flow.profile) text << "flow: U(z) of the sounding along x from t = 0 (impulsive), " << flow.at(0.0) << " m/s at z = 0";
+  else text << "flow: U = " << scene.flow_velocity << " m/s along x from t = 0 (impulsive)";
+  text
        << (scene.terrain.enabled ? "; wall particles under the terrain conveyed with it, each with the mass and K the wall "
                                    "had at its present place at t = 0"
                                  : "");

@@ -141,14 +141,14 @@ public:
   // is round(m_a U / dp), an integer, so adding and subtracting it is exact.
   // A component that does not fit the lattice stops the run with every
   // particle as it was.
-  void apply(State& state, double flow_velocity, bool reversed, bool inverse, FailureSlot& failure, long long step) {
+  void apply(State& state, const BackgroundFlow& flow, bool reversed, bool inverse, FailureSlot& failure, long long step) {
     if constexpr (Traits::is_lattice) {
-      if (enabled_) apply_on_lattice(state, flow_velocity, reversed, inverse, failure, step);
+      if (enabled_) apply_on_lattice(state, flow, reversed, inverse, failure, step);
     }
   }
 
 private:
-  void apply_on_lattice(State& state, double flow_velocity, bool reversed, bool inverse, FailureSlot& failure,
+  void apply_on_lattice(State& state, const BackgroundFlow& flow, bool reversed, bool inverse, FailureSlot& failure,
                         long long step) {
     const bool unsqueezing = reversed != inverse;
     auto& particles = state.particles;
@@ -161,7 +161,7 @@ private:
       const std::uint64_t n = keep_numerator(state, a);
       if (n == keep_factor_denominator) continue;
       const std::uint32_t id = particles.id[a];
-      const Number reference = reference_of(state, a, flow_velocity);
+      const Number reference = reference_of(state, a, flow);
       // No exception may leave the parallel loop: a buffer that cannot grow
       // (allocation failure) stops the run like an overflow, with the
       // particle's x component taken back.
@@ -192,7 +192,7 @@ private:
         const std::uint64_t n = keep_numerator(state, a);
         const std::uint32_t id = particles.id[a];
         exchange(particles.momentum[Dim - 1][a], Number(0), buffer_z_[id], n, reversed, !unsqueezing);
-        exchange(particles.momentum[0][a], reference_of(state, a, flow_velocity), buffer_x_[id], n, reversed, !unsqueezing);
+        exchange(particles.momentum[0][a], reference_of(state, a, flow), buffer_x_[id], n, reversed, !unsqueezing);
       }
       failure.raise_if_failed(step);
     }
@@ -265,9 +265,9 @@ public:
   }
 
 private:
-  static Number reference_of(const State& state, std::size_t a, double flow_velocity) {
+  static Number reference_of(const State& state, std::size_t a, const BackgroundFlow& flow) {
     Number reference{};
-    Traits::from_real(state.particles.mass[a] * flow_velocity / state.momentum_quantum, reference);
+    Traits::from_real(state.particles.mass[a] * flow.at_particle<Dim>(state, a) / state.momentum_quantum, reference);
     return reference;
   }
   // Squeezes (or unsqueezes) p - reference; `flipped`: the state's momentum

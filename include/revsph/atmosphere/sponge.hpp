@@ -30,7 +30,7 @@ inline std::string describe_lateral_zones(const LateralZones& zones) {
 
 template <int Dim, class Number>
 void apply_irreversible_damping(LatticeState<Dim, Number>& state, const Sponge& sponge, const LateralZones& zones,
-                                double flow_velocity, double dt) {
+                                const BackgroundFlow& flow, double dt) {
   using Traits = NumberTraits<Number>;
   auto& particles = state.particles;
   const std::size_t count = state.size();
@@ -40,7 +40,7 @@ void apply_irreversible_damping(LatticeState<Dim, Number>& state, const Sponge& 
     const double keep = (1.0 - sponge.damping_rate(state.real_coordinate(a, Dim - 1)) * dt) *
                         (1.0 - zones.damping_rate(state.real_coordinate(a, 0)) * dt);
     if (keep == 1.0) continue;
-    const double background = particles.mass[a] * flow_velocity / state.momentum_quantum;
+    const double background = particles.mass[a] * flow.at_particle<Dim>(state, a) / state.momentum_quantum;
     Number& px = particles.momentum[0][a];
     Traits::from_real(background + (Traits::to_double(px) - background) * keep, px);
     Number& pz = particles.momentum[Dim - 1][a];

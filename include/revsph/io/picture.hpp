@@ -14,12 +14,12 @@ namespace revsph {
 
 // What the picture shows: the region (m, box coordinates; the first and
 // last axes), how much the vertical is stretched against the horizontal
-// (1: true aspect ratio), and U for the field u_minus_U.
+// (1: true aspect ratio), and U (or U(z)) for the field u_minus_U.
 struct PictureFrame {
   Vector3 lower{0, 0, 0};
   Vector3 upper{1, 1, 1};
   double exaggeration = 1.0;
-  double flow_velocity = 0.0; // m/s
+  BackgroundFlow flow;
 };
 
 // The frame of a scene: the whole box at true aspect ratio, or for a scene
