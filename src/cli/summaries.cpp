@@ -54,6 +54,11 @@ void add_common_json(JsonObject& json, const RunContext& context) {
       .add("peak_rss_bytes", peak_rss_bytes())
       .add("reversible", info.irreversible_terms.empty())
       .add("ranks", static_cast<long long>(ranks::count()));
+  // The candidate pairs the loop tested at the last sort, all ranks together
+  // (a collective call: every rank builds the summary).
+  long long candidates = 0;
+  for (std::int64_t share : ranks::gather_all(context.engine->rank_load().pair_candidates)) candidates += share;
+  json.add("pair_candidates", candidates);
   if (ranks::distributed()) add_rank_json(json, *context.engine);
   const DissipationReport dissipation = context.engine->dissipation();
   if (dissipation.buffered) {
