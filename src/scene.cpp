@@ -547,9 +547,26 @@ void read_terrain(const SceneDocument& reader, Scene& scene) {
     scene.terrain.period = scene.size[0];
     if (!scene.stratified()) terrain.fail("height", "terrain needs initial.stratification = \"isothermal\" or \"sounding\"");
     if (dim != 2 || !scene.periodic[0] || scene.periodic[1]) terrain.fail("height", "terrain needs a 2D scene, periodic in x, walled in z");
+    const std::string shape_key = scene.terrain.shape == TerrainShape::table ? "profile" : "height";
     if (scene.terrain.height > 0.5 * scene.spacing * scene.wall_layers) {
-      terrain.fail(scene.terrain.shape == TerrainShape::table ? "profile" : "height",
-                   "must stay below half the wall-layer depth (domain.wall_layers x particles.spacing / 2)");
+      terrain.fail(shape_key, "must stay below half the wall-layer depth (domain.wall_layers x particles.spacing / 2)");
+    }
+    // The layers under the ground follow h(x) vertically, so across a slope
+    // s they are thinner by cos = 1/sqrt(1 + s^2). The first layer the
+    // ground lacks, L + 1/2 spacings down, is then (L + 1/2) cos + 1/2
+    // spacings from a gas particle half a spacing above the ground; it must
+    // stay beyond 0.9 of the support, where the kernel has fallen below
+    // 5e-4 of its peak (Wendland C2), or the gas there sees a truncated
+    // kernel. A geometric requirement, not a measured stability limit.
+    const double slope = steepest_slope(scene.terrain);
+    const double across = scene.wall_layers + 0.5;
+    const double reach = across / std::sqrt(1.0 + slope * slope) + 0.5;
+    if (reach < 0.9 * scene.support_factor) {
+      std::ostringstream text;
+      text << "the steepest slope, " << slope << ", leaves the first missing wall layer " << reach
+           << " spacings from the gas, inside 0.9 of the kernel support (" << 0.9 * scene.support_factor
+           << "): add domain.wall_layers or lower the slope";
+      terrain.fail(shape_key, text.str());
     }
   }
   terrain.reject_unknown_keys();

@@ -446,6 +446,13 @@ TEST_CASE("terrain shapes: Agnesi, Gaussian, ripples on a hill, and a table, wit
           "terrain.height: must equal the table's highest point");
   refused({"terrain.shape=\"table\"", "terrain.profile=[[0.0, 1.0], [200000.0, 2000.0], [400000.0, 1.0]]", "terrain.height=2000.0"},
           "must stay below half the wall-layer depth");
+  // A slope of 0.77 thins the 4 layers under the ground below the kernel's
+  // reach; 6 layers hold it (the control).
+  const std::vector<std::string> steep = {"terrain.shape=\"gaussian\"", "terrain.height=900.0", "terrain.half_width=1000.0"};
+  refused(steep, "terrain.height: the steepest slope, 0.77");
+  std::vector<std::string> deeper = steep;
+  deeper.push_back("domain.wall_layers=6");
+  CHECK(error_of(trex, deeper).empty());
 }
 
 TEST_CASE("a sounding: T or theta with an optional wind, from the scene or a CSV file, with its errors") {

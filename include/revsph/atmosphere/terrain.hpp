@@ -73,9 +73,9 @@ private:
   }
 };
 
-// The line `info` prints for the ground: its shape, highest point and
-// steepest slope (differences over 65536 equal steps of the channel).
-inline std::string describe_terrain(const Terrain& terrain, const std::string& shape_name) {
+// The steepest slope |dh/dx| of the ground: differences over 65536 equal
+// steps of the channel.
+inline double steepest_slope(const Terrain& terrain) {
   constexpr int samples = 65536;
   const double step = terrain.period / samples;
   double steepest = 0.0;
@@ -85,8 +85,14 @@ inline std::string describe_terrain(const Terrain& terrain, const std::string& s
     steepest = std::max(steepest, std::fabs(here - previous) / step);
     previous = here;
   }
+  return steepest;
+}
+
+// The line `info` prints for the ground: its shape, highest point and
+// steepest slope.
+inline std::string describe_terrain(const Terrain& terrain, const std::string& shape_name) {
   std::ostringstream text;
-  text << "terrain: " << shape_name << ", highest point " << terrain.height << " m, steepest slope " << steepest;
+  text << "terrain: " << shape_name << ", highest point " << terrain.height << " m, steepest slope " << steepest_slope(terrain);
   return text.str();
 }
 
