@@ -57,6 +57,22 @@ void in_pieces(Element* values, std::size_t count, Reduce&& reduce) {
   }
 }
 
+// The counts and offsets of an Allgatherv in which rank r gives sizes[r]
+// elements, placed in rank order; false when the total does not fit MPI's
+// int counts. Kept between calls by the callers: no allocation once grown.
+bool gather_layout(const std::vector<std::int64_t>& sizes, std::vector<int>& counts, std::vector<int>& offsets) {
+  counts.resize(sizes.size());
+  offsets.resize(sizes.size());
+  std::int64_t total = 0;
+  for (std::size_t r = 0; r < sizes.size(); ++r) {
+    if (total + sizes[r] > INT32_MAX) return false;
+    offsets[r] = static_cast<int>(total);
+    counts[r] = static_cast<int>(sizes[r]);
+    total += sizes[r];
+  }
+  return true;
+}
+
 bool launched_by_mpirun() {
   return std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMIX_RANK") || std::getenv("PMI_SIZE");
 }
@@ -192,16 +208,8 @@ void gather_all_bytes(const void* data, std::size_t bytes, std::vector<std::byte
     static std::vector<int> counts, offsets;
     sizes.assign(static_cast<std::size_t>(rank_count), static_cast<std::int64_t>(bytes));
     timed([&] { MPI_Allgather(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, sizes.data(), 1, MPI_INT64_T, MPI_COMM_WORLD); });
-    counts.resize(sizes.size());
-    offsets.resize(sizes.size());
-    std::int64_t total = 0;
-    for (std::size_t r = 0; r < sizes.size(); ++r) {
-      if (total + sizes[r] > INT32_MAX) throw std::runtime_error("rank exchange: more than 2 GiB of pairs in one gather");
-      offsets[r] = static_cast<int>(total);
-      counts[r] = static_cast<int>(sizes[r]);
-      total += sizes[r];
-    }
-    all.resize(static_cast<std::size_t>(total));
+    if (!gather_layout(sizes, counts, offsets)) throw std::runtime_error("rank exchange: more than 2 GiB of pairs in one gather");
+    all.resize(static_cast<std::size_t>(offsets.back()) + static_cast<std::size_t>(counts.back()));
     timed([&] {
       MPI_Allgatherv(data, static_cast<int>(bytes), MPI_BYTE, all.data(), counts.data(), offsets.data(), MPI_BYTE,
                      MPI_COMM_WORLD);
@@ -230,14 +238,15 @@ Share share_of(std::size_t count) {
 void share_values(double* values, std::size_t count) {
 #ifdef REVSPH_WITH_MPI
   if (!splittable(count)) return;
-  // Kept between calls: the step allocates nothing here.
+  // Kept between calls: the step allocates nothing here. The shares are
+  // consecutive, so the layout's offsets are the share boundaries.
+  static std::vector<std::int64_t> sizes;
   static std::vector<int> counts, offsets;
-  counts.resize(static_cast<std::size_t>(rank_count));
-  offsets.resize(static_cast<std::size_t>(rank_count));
+  sizes.resize(static_cast<std::size_t>(rank_count));
   for (int r = 0; r < rank_count; ++r) {
-    offsets[r] = static_cast<int>(share_boundary(count, r));
-    counts[r] = static_cast<int>(share_boundary(count, r + 1) - share_boundary(count, r));
+    sizes[static_cast<std::size_t>(r)] = static_cast<std::int64_t>(share_boundary(count, r + 1) - share_boundary(count, r));
   }
+  gather_layout(sizes, counts, offsets); // fits: splittable(count)
   timed([&] {
     MPI_Allgatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, values, counts.data(), offsets.data(), MPI_DOUBLE, MPI_COMM_WORLD);
   });
