@@ -71,7 +71,10 @@ struct Sounding {
     return gravity / value_at(z) * (slope + gravity / specific_heat);
   }
 
-  // The levels' extremes of T and U, and of N inside [lower, upper] (m).
+  // The highest T at the ends of [lower, upper] (m) and the levels between:
+  // the highest T over it for a T table. With a theta table T = theta pi can
+  // peak inside a layer whose theta rises faster than g/(cp pi), about
+  // 10 K/km (a strong inversion), which this does not see.
   double highest_temperature(double lower, double upper) const {
     double highest = std::max(temperature(lower), temperature(upper));
     for (double z : height) {
