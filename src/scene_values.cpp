@@ -82,22 +82,6 @@ Vector3 SectionReader::vector(const std::string& key, const Vector3& fallback, i
   return result;
 }
 
-std::vector<std::array<double, 2>> SectionReader::pairs(const std::string& key) {
-  std::vector<std::array<double, 2>> result;
-  const toml::node* node = find(key);
-  if (!node) return result;
-  const toml::array* array = node->as_array();
-  if (!array) fail(key, "must be an array of [x, h] pairs");
-  for (const toml::node& item : *array) {
-    const toml::array* pair = item.as_array();
-    if (!pair || pair->size() != 2) fail(key, "must be an array of [x, h] pairs");
-    const auto first = (*pair)[0].value<double>(), second = (*pair)[1].value<double>();
-    if (!first || !second || !std::isfinite(*first) || !std::isfinite(*second)) fail(key, "must hold finite numbers");
-    result.push_back({*first, *second});
-  }
-  return result;
-}
-
 std::vector<std::vector<double>> SectionReader::rows(const std::string& key, std::size_t fewest, std::size_t most,
                                                     const std::string& shape) {
   std::vector<std::vector<double>> result;
@@ -120,6 +104,12 @@ std::vector<std::vector<double>> SectionReader::rows(const std::string& key, std
     }
     result.push_back(std::move(numbers));
   }
+  return result;
+}
+
+std::vector<std::array<double, 2>> SectionReader::pairs(const std::string& key) {
+  std::vector<std::array<double, 2>> result;
+  for (const auto& row : rows(key, 2, 2, "[x, h]")) result.push_back({row[0], row[1]});
   return result;
 }
 

@@ -18,12 +18,11 @@ long long peak_rss_bytes() {
 
 namespace {
 
-// Every rank's share of the pair loop at the last sort, and the time it
-// spent communicating; a collective call (every rank builds the summary).
-void add_rank_json(JsonObject& json, const Engine& engine) {
-  const Engine::RankLoad load = engine.rank_load();
-  const std::vector<std::int64_t> particles = ranks::gather_all(load.particles);
-  const std::vector<std::int64_t> candidates = ranks::gather_all(load.pair_candidates);
+// Every rank's share of the pair loop at the last sort (`candidates`: each
+// rank's candidate pairs, gathered), and the time it spent communicating;
+// a collective call (every rank builds the summary).
+void add_rank_json(JsonObject& json, const Engine& engine, const std::vector<std::int64_t>& candidates) {
+  const std::vector<std::int64_t> particles = ranks::gather_all(engine.rank_load().particles);
   const double communication = ranks::largest(ranks::communication_seconds());
   json.add("rank_particles_min", static_cast<long long>(*std::min_element(particles.begin(), particles.end())))
       .add("rank_particles_max", static_cast<long long>(*std::max_element(particles.begin(), particles.end())))
@@ -56,10 +55,11 @@ void add_common_json(JsonObject& json, const RunContext& context) {
       .add("ranks", static_cast<long long>(ranks::count()));
   // The candidate pairs the loop tested at the last sort, all ranks together
   // (a collective call: every rank builds the summary).
-  long long candidates = 0;
-  for (std::int64_t share : ranks::gather_all(context.engine->rank_load().pair_candidates)) candidates += share;
-  json.add("pair_candidates", candidates);
-  if (ranks::distributed()) add_rank_json(json, *context.engine);
+  const std::vector<std::int64_t> candidates = ranks::gather_all(context.engine->rank_load().pair_candidates);
+  long long total = 0;
+  for (std::int64_t share : candidates) total += share;
+  json.add("pair_candidates", total);
+  if (ranks::distributed()) add_rank_json(json, *context.engine, candidates);
   const DissipationReport dissipation = context.engine->dissipation();
   if (dissipation.buffered) {
     json.add("buffer_bits_total", static_cast<long long>(dissipation.buffer_bits_total))

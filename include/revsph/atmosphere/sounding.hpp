@@ -62,7 +62,12 @@ struct Sounding {
     return ground_pressure * math::exponential(-gravity / gas_constant * integral_to(z));
   }
   double temperature(double z) const { return potential ? value_at(z) * exner(z) : value_at(z); }
-  double density(double z) const { return pressure(z) / (gas_constant * temperature(z)); }
+  double density(double z) const {
+    if (!potential) return pressure(z) / (gas_constant * value_at(z));
+    // pressure(z) / (R temperature(z)), the Exner function evaluated once.
+    const double pi = exner(z);
+    return reference_pressure * math::power(pi, specific_heat / gas_constant) / (gas_constant * (value_at(z) * pi));
+  }
   // N^2 = g d ln(theta)/dz, 1/s^2: from theta's slope, or from T's as
   // (g/T)(dT/dz + g/cp).
   double buoyancy_frequency_squared(double z) const {
