@@ -633,6 +633,32 @@ template <class Number>
 // The denominator d of every tabulated keep factor n / d.
 inline constexpr std::uint64_t keep_factor_denominator = std::uint64_t(1) << 32;
 
+// Squeezes (or unsqueezes) p - reference by n / 2^32, for a damping that
+// follows the step forward and precedes it, inverted, when the run is
+// reversed. `flipped`: the stored momentum is -p (a reversed run), so it is
+// negated before and after; the reference is p's. False, with the momentum
+// and the buffer unchanged, when a value does not fit Number.
+template <class Number>
+inline bool exchange_deviation(Number& momentum, const Number& reference, InformationBuffer& buffer,
+                                             std::uint64_t n, bool flipped, bool unsqueezing) {
+  using Traits = NumberTraits<Number>;
+  Number p = momentum;
+  if (flipped && !Traits::negate(momentum, p)) return false;
+  const bool fits = unsqueezing ? unsqueeze_deviation(p, reference, buffer, n, keep_factor_denominator)
+                                : squeeze_deviation(p, reference, buffer, n, keep_factor_denominator);
+  if (!fits) return false;
+  Number result = p;
+  if (flipped && !Traits::negate(p, result)) {
+    // Undo the exchange: the buffer goes back with the momentum untouched.
+    const bool restored = unsqueezing ? squeeze_deviation(p, reference, buffer, n, keep_factor_denominator)
+                                      : unsqueeze_deviation(p, reference, buffer, n, keep_factor_denominator);
+    (void)restored;
+    return false;
+  }
+  momentum = result;
+  return true;
+}
+
 // n for d = 2^32 such that n / d is the keep factor 1 - rate dt rounded to
 // the nearest multiple of 2^-32 (|n / d - (1 - rate dt)| <= 2^-33):
 // n = 2^32 - round(rate dt 2^32), with halves rounded away from zero (more

@@ -167,18 +167,18 @@ private:
       // particle's x component taken back.
       bool x_done = false;
       try {
-        if (!exchange(particles.momentum[0][a], reference, buffer_x_[id], n, reversed, unsqueezing)) {
+        if (!exchange_deviation(particles.momentum[0][a], reference, buffer_x_[id], n, reversed, unsqueezing)) {
           failure.record(id, "lattice overflow in the reversible damping");
           continue;
         }
         x_done = true;
-        if (!exchange(particles.momentum[Dim - 1][a], Number(0), buffer_z_[id], n, reversed, unsqueezing)) {
-          exchange(particles.momentum[0][a], reference, buffer_x_[id], n, reversed, !unsqueezing);
+        if (!exchange_deviation(particles.momentum[Dim - 1][a], Number(0), buffer_z_[id], n, reversed, unsqueezing)) {
+          exchange_deviation(particles.momentum[0][a], reference, buffer_x_[id], n, reversed, !unsqueezing);
           failure.record(id, "lattice overflow in the reversible damping");
           continue;
         }
       } catch (const std::bad_alloc&) {
-        if (x_done) exchange(particles.momentum[0][a], reference, buffer_x_[id], n, reversed, !unsqueezing);
+        if (x_done) exchange_deviation(particles.momentum[0][a], reference, buffer_x_[id], n, reversed, !unsqueezing);
         failure.record(id, "out of memory for the reversible damping's buffers");
         continue;
       }
@@ -191,8 +191,8 @@ private:
         if (!done_[a]) continue;
         const std::uint64_t n = keep_numerator(state, a);
         const std::uint32_t id = particles.id[a];
-        exchange(particles.momentum[Dim - 1][a], Number(0), buffer_z_[id], n, reversed, !unsqueezing);
-        exchange(particles.momentum[0][a], reference_of(state, a, flow), buffer_x_[id], n, reversed, !unsqueezing);
+        exchange_deviation(particles.momentum[Dim - 1][a], Number(0), buffer_z_[id], n, reversed, !unsqueezing);
+        exchange_deviation(particles.momentum[0][a], reference_of(state, a, flow), buffer_x_[id], n, reversed, !unsqueezing);
       }
       failure.raise_if_failed(step);
     }
@@ -270,27 +270,6 @@ private:
     Traits::from_real(state.particles.mass[a] * flow.at_particle<Dim>(state, a) / state.momentum_quantum, reference);
     return reference;
   }
-  // Squeezes (or unsqueezes) p - reference; `flipped`: the state's momentum
-  // is -p, so p is negated before and after.
-  static bool exchange(Number& momentum, const Number& reference, InformationBuffer& buffer, std::uint64_t n,
-                       bool flipped, bool unsqueezing) {
-    Number p = momentum;
-    if (flipped && !Traits::negate(momentum, p)) return false;
-    const bool fits = unsqueezing ? unsqueeze_deviation(p, reference, buffer, n, keep_factor_denominator)
-                                  : squeeze_deviation(p, reference, buffer, n, keep_factor_denominator);
-    if (!fits) return false;
-    Number result = p;
-    if (flipped && !Traits::negate(p, result)) {
-      // Undo the exchange: the buffer goes back with the momentum untouched.
-      const bool restored = unsqueezing ? squeeze_deviation(p, reference, buffer, n, keep_factor_denominator)
-                                        : unsqueeze_deviation(p, reference, buffer, n, keep_factor_denominator);
-      (void)restored;
-      return false;
-    }
-    momentum = result;
-    return true;
-  }
-
   bool enabled_ = false;
   int shift_ = 0;            // dz = 2^shift lattice units
   int128 bottom_ = 0;        // lattice height of z_b
