@@ -263,6 +263,16 @@ void read_sph(const SceneDocument& reader, Scene& scene) {
   }
   scene.viscosity = sph.number("viscosity", defaults().viscosity);
   if (scene.viscosity < 0) sph.fail("viscosity", "must not be negative (0 switches it off)");
+  scene.particle_scale_damping = sph.number("particle_scale_damping", defaults().particle_scale_damping);
+  if (scene.particle_scale_damping < 0) {
+    sph.fail("particle_scale_damping", "must not be negative, 1/s (0 switches it off)");
+  }
+  scene.particle_scale_radius = sph.number("particle_scale_radius", defaults().particle_scale_radius);
+  scene.particle_scale_interval = sph.integer("particle_scale_interval", defaults().particle_scale_interval);
+  if (scene.particle_scale_interval < 1) sph.fail("particle_scale_interval", "must be at least 1 (steps)");
+  if (!(scene.particle_scale_radius >= 1.5)) {
+    sph.fail("particle_scale_radius", "must be at least 1.5 (units of the spacing): a quadratic fit needs the second ring");
+  }
   sph.reject_unknown_keys();
 }
 
@@ -732,6 +742,24 @@ void check_across_sections(const SceneDocument& reader, Scene& scene) {
     }
     if (scene.viscosity * scene.signal_speed() * scene.time_step() / scene.support_radius() >= 0.5) {
       sph.fail("viscosity", "alpha c dt / R must stay below 0.5");
+    }
+  }
+  if (scene.particle_scale_damping > 0) {
+    SectionReader sph = reader.section("sph");
+    const char* key = "particle_scale_damping";
+    if (dim != 2) sph.fail(key, "the particle-scale damping is implemented for 2D scenes only");
+    if (!scene.lattice.width_automatic && is_floating(scene.lattice.width)) {
+      sph.fail(key, "needs a lattice width: the floating references have no bits to keep");
+    }
+    if (scene.viscosity > 0) sph.fail(key, "cannot be combined with sph.viscosity");
+    if ((scene.sponge.enabled && !scene.sponge.reversible) || (scene.lateral_zones.enabled && !scene.lateral_zones.reversible)) {
+      sph.fail(key, "needs the reversible sponge and zones (their buffers hold its bits too)");
+    }
+    if (scene.particle_scale_radius > scene.support_factor) {
+      sph.fail("particle_scale_radius", "must not exceed kernel.support: the fit reads the neighbouring cells only");
+    }
+    if (scene.particle_scale_damping * static_cast<double>(scene.particle_scale_interval) * scene.time_step() >= 0.5) {
+      sph.fail(key, "rate * particle_scale_interval * dt must stay below 0.5");
     }
   }
 }

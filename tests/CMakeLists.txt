@@ -15,6 +15,7 @@ add_executable(revsph_tests
   test_golden.cpp
   test_information_buffer.cpp
   test_dissipation.cpp
+  test_particle_scale_damping.cpp
   test_footprint.cpp)
 target_link_libraries(revsph_tests PRIVATE revsph_core doctest::doctest)
 target_include_directories(revsph_tests PRIVATE ${HDF5_INCLUDE_DIRS})

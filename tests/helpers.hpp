@@ -5,6 +5,9 @@
 #include "revsph/scene.hpp"
 #include "revsph/verify.hpp" // random_gas_text
 
+#include <omp.h>
+
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -28,6 +31,32 @@ inline CompareReport roundtrip(Engine& engine, long long steps) {
   engine.advance(steps);
   engine.flip_momenta();
   return engine.compare_to_reference();
+}
+
+// A scene run for 2 n steps on one thread, on two threads, and restarted on
+// two threads from the state after n: the three state hashes, and that state.
+struct ThreadsAndRestart {
+  std::uint64_t one = 0, two = 0, restarted = 0;
+  StateRecord middle;
+};
+inline ThreadsAndRestart threads_and_restart(const Scene& scene, long long n) {
+  ThreadsAndRestart result;
+  omp_set_num_threads(1);
+  auto one = make_engine(scene);
+  one->advance(2 * n);
+  result.one = one->state_hash();
+  omp_set_num_threads(2);
+  auto two = make_engine(scene);
+  two->advance(n);
+  result.middle = two->export_state();
+  two->advance(n);
+  result.two = two->state_hash();
+  auto restarted = make_engine(scene, EngineStart::restart);
+  restarted->import_state(result.middle);
+  restarted->advance(n);
+  result.restarted = restarted->state_hash();
+  omp_set_num_threads(1);
+  return result;
 }
 
 } // namespace revsph::testing

@@ -4,7 +4,6 @@
 #include "helpers.hpp"
 
 #include <doctest/doctest.h>
-#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -128,26 +127,15 @@ TEST_CASE("the buffered damping is the irreversible one to within three lattice 
 }
 
 TEST_CASE("the damped channel gives the same bits on one and two threads, and restarts exactly") {
-  omp_set_num_threads(1);
-  auto one = make_engine(damped_channel());
-  one->advance(60);
-  omp_set_num_threads(2);
-  auto two = make_engine(damped_channel());
-  two->advance(30);
-  const StateRecord middle = two->export_state();
-  two->advance(30);
-  CHECK(one->state_hash() == two->state_hash());
-  auto restarted = make_engine(damped_channel(), EngineStart::restart);
-  restarted->import_state(middle);
-  restarted->advance(30);
-  CHECK(restarted->state_hash() == one->state_hash());
+  const ThreadsAndRestart run = threads_and_restart(damped_channel(), 30);
+  CHECK(run.two == run.one);
+  CHECK(run.restarted == run.one);
   // Control: a state without its buffers is refused.
-  StateRecord stripped = middle;
+  StateRecord stripped = run.middle;
   stripped.sponge_buffer_x.clear();
   stripped.sponge_buffer_z.clear();
   auto refusing = make_engine(damped_channel(), EngineStart::restart);
   CHECK_THROWS_AS(refusing->import_state(stripped), InputError);
-  omp_set_num_threads(1);
 }
 
 TEST_CASE("lateral zones damp only near the channel's ends, within three lattice units of their irreversible form") {
@@ -193,18 +181,9 @@ TEST_CASE("a channel with lateral zones and its sponge roundtrips exactly; the i
 }
 
 TEST_CASE("lateral zones: restart in the middle gives the uninterrupted hash on one and two threads") {
-  omp_set_num_threads(1);
-  auto one = make_engine(zoned_channel());
-  one->advance(60);
-  omp_set_num_threads(2);
-  auto two = make_engine(zoned_channel());
-  two->advance(30);
-  const StateRecord middle = two->export_state();
-  auto restarted = make_engine(zoned_channel(), EngineStart::restart);
-  restarted->import_state(middle);
-  restarted->advance(30);
-  CHECK(restarted->state_hash() == one->state_hash());
-  omp_set_num_threads(1);
+  const ThreadsAndRestart run = threads_and_restart(zoned_channel(), 30);
+  CHECK(run.two == run.one);
+  CHECK(run.restarted == run.one);
 }
 
 TEST_CASE("the pair viscosity keeps total momentum to the bit, changes nothing at alpha = 0, and info lists it") {
@@ -255,20 +234,9 @@ TEST_CASE("a viscous dam break roundtrips exactly at every width that holds it, 
     CHECK(engine->state_hash() == start);
     CHECK(engine->dissipation().buffer_bits_total == 0);
   }
-  omp_set_num_threads(1);
-  auto one = make_engine(case_scene("dam_break_coarse", {"sph.viscosity=0.5"}));
-  one->advance(60);
-  omp_set_num_threads(2);
-  auto two = make_engine(case_scene("dam_break_coarse", {"sph.viscosity=0.5"}));
-  two->advance(30);
-  const StateRecord middle = two->export_state();
-  auto restarted = make_engine(case_scene("dam_break_coarse", {"sph.viscosity=0.5"}), EngineStart::restart);
-  restarted->import_state(middle);
-  restarted->advance(30);
-  CHECK(restarted->state_hash() == one->state_hash());
-  two->advance(30);
-  CHECK(two->state_hash() == one->state_hash());
-  omp_set_num_threads(1);
+  const ThreadsAndRestart run = threads_and_restart(case_scene("dam_break_coarse", {"sph.viscosity=0.5"}), 30);
+  CHECK(run.two == run.one);
+  CHECK(run.restarted == run.one);
   // Control: the same roundtrip with its buffers emptied at the turn does not come back.
   auto forgetful = make_engine(case_scene("dam_break_coarse", {"sph.viscosity=0.5"}));
   forgetful->save_reference();

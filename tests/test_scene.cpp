@@ -323,6 +323,25 @@ TEST_CASE("lateral zones: a periodic channel, clear of the crest, one reversibil
   CHECK(error_of(trex, {"lateral_zones.reversible=false", "sponge.reversible=false"}) == "");
 }
 
+TEST_CASE("sph.particle_scale_damping: its keys, and the scenes it is refused in") {
+  const std::string trex = parse_scene_file((std::filesystem::path(REVSPH_CASES_DIR) / "trex_baseline.toml").string(), {}).source_text;
+  const Scene damped = parse_scene_text(trex, "trex.toml", {"sph.particle_scale_damping=0.01", "sph.particle_scale_interval=8"});
+  CHECK(damped.particle_scale_damping == 0.01);
+  CHECK(damped.particle_scale_radius == 2.5);
+  CHECK(damped.particle_scale_interval == 8);
+  CHECK(parse_scene_text(trex, "trex.toml", {}).particle_scale_damping == 0.0);
+  auto refused = [&](const std::vector<std::string>& overrides, const std::string& expected) {
+    check_refused(trex, overrides, expected);
+  };
+  refused({"sph.particle_scale_damping=-0.01"}, "sph.particle_scale_damping: must not be negative");
+  refused({"sph.particle_scale_radius=1.0"}, "sph.particle_scale_radius: must be at least 1.5");
+  refused({"sph.particle_scale_damping=0.01", "sph.particle_scale_radius=6.0"}, "sph.particle_scale_radius: must not exceed kernel.support");
+  refused({"sph.particle_scale_interval=0"}, "sph.particle_scale_interval: must be at least 1");
+  refused({"sph.particle_scale_damping=0.1", "sph.particle_scale_interval=8"}, "rate * particle_scale_interval * dt must stay below 0.5");
+  refused({"sph.particle_scale_damping=0.01", "sponge.reversible=false"}, "needs the reversible sponge and zones");
+  refused({"sph.particle_scale_damping=0.01", "lattice.width=double"}, "needs a lattice width");
+}
+
 TEST_CASE("an isothermal gas takes material.sound_speed and runs reversibly") {
   const std::string text = replace(replace(good, "eos = \"liquid\"", "eos = \"isothermal\""), "sound_speed = 10.0",
                                    "sound_speed = 10.0\ndensity = 1.0");

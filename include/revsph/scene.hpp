@@ -79,6 +79,13 @@ struct Scene {
   // [sph] viscosity: alpha of the reversible pairwise artificial viscosity
   // (pair_viscosity.hpp); 0 switches it off.
   double viscosity = 0.0;
+  // [sph] particle_scale_damping: rate (1/s) of the reversible damping of
+  // each fluid particle's velocity towards the quadratic fit of its
+  // neighbours' (particle_scale_damping.hpp); 0 switches it off.
+  // particle_scale_radius: the fit's radius r_f in units of spacing.
+  double particle_scale_damping = 0.0;
+  double particle_scale_radius = 2.5;
+  long long particle_scale_interval = 1; // steps from one sweep to the next
 
   // [material]
   Eos eos;

@@ -19,6 +19,7 @@
 #include "revsph/lattice_setup.hpp"
 #include "revsph/lattice_state.hpp"
 #include "revsph/pair_viscosity.hpp"
+#include "revsph/particle_scale_damping.hpp"
 #include "revsph/setup.hpp"
 #include "revsph/state_record.hpp"
 #include "revsph/terms/continuity.hpp"
@@ -100,6 +101,17 @@ private:
                        failure, steps_);
     }
   }
+  // The particle-scale damping at the dissipation site (see step()).
+  void apply_particle_scale_damping(bool reversed, bool inverse, FailureSlot& failure) {
+    if constexpr (Dim == 2) {
+      if (!particle_scale_damping_.enabled() || relaxing_) return;
+      // The time index the forward step ends at, or the reversed one starts at.
+      if (!particle_scale_damping_.due(reversed ? signed_steps_ : signed_steps_ + 1)) return;
+      auto& damping = atmosphere_.reversible_damping;
+      particle_scale_damping_.apply(state_, {&damping.buffers_x(), &damping.buffers_z()}, reversed, inverse,
+                                    damping.damped_steps(), failure, steps_);
+    }
+  }
   void ensure_forces() {
     if (!state_.impulses_valid) compute_forces();
   }
@@ -145,6 +157,7 @@ private:
   Forces<Dim, Number> forces_;
   Atmosphere<Dim, Number> atmosphere_;
   PairViscosity<Dim, Number> viscosity_; // holds its buffers in atmosphere_.reversible_damping
+  ParticleScaleDamping<Dim, Number> particle_scale_damping_; // the same
   FailureSlot failure_;
   ReferenceState<Dim, Number> reference_; // the state at save_reference
 
@@ -155,6 +168,7 @@ private:
   double max_speed_seen_ = 0; // m/s
   EnergyWatch energy_watch_;
   double energy_floor_ = 0; // J, smallest scale the energy change is measured against
+  bool relaxing_ = false;   // in the damped steps before t = 0: the particle-scale damping is off
 };
 
 // ---------------------------------------------------------------------------
@@ -302,10 +316,22 @@ template <int Dim, class Number>
 void Simulation<Dim, Number>::step() {
   // The impulses at hand are those for kick_scale_[0] at the current q.
   const bool continuity = state_.continuity;
-  // Dissipation is at most one of the atmosphere's damping and the pair
-  // viscosity (the scene reader refuses both together).
-  atmosphere_.before_step(state_, direction_, failure_, steps_);
-  if (direction_ < 0) apply_viscosity(true, false, failure_);
+  // Dissipation D follows the step forward: the atmosphere's damping, then
+  // the pair viscosity or the particle-scale damping (the scene reader
+  // refuses those two together). Reversed, D^-1 precedes the step, in the
+  // opposite order; a failing part has taken itself back, and the parts
+  // before it are taken back here.
+  if (direction_ < 0) {
+    apply_particle_scale_damping(true, false, failure_);
+    try {
+      apply_viscosity(true, false, failure_);
+      atmosphere_.before_step(state_, direction_, failure_, steps_);
+    } catch (const RunFailure&) {
+      FailureSlot unused;
+      apply_particle_scale_damping(true, true, unused);
+      throw;
+    }
+  }
   int operations_done = 0;
   try {
     kick();
@@ -335,13 +361,26 @@ void Simulation<Dim, Number>::step() {
     // next step's first kick (dissipation changes momenta only). A failing
     // damping has taken itself back.
     atmosphere_.after_step(state_, dt_, direction_, failure_, steps_);
-    if (direction_ > 0) apply_viscosity(false, false, failure_);
+    if (direction_ > 0) {
+      apply_viscosity(false, false, failure_);
+      try {
+        apply_particle_scale_damping(false, false, failure_);
+      } catch (const RunFailure&) {
+        FailureSlot unused;
+        apply_viscosity(false, true, unused);
+        if (atmosphere_.damping()) atmosphere_.reversible_damping.apply(state_, atmosphere_.flow, false, true, unused, steps_);
+        throw;
+      }
+    }
   } catch (const RunFailure&) {
     // Back to the state at the start of the step (the last good data).
     undo(operations_done);
     FailureSlot unused;
-    if (direction_ < 0) apply_viscosity(true, true, unused);
-    atmosphere_.undo_before_step(state_, direction_, unused, steps_);
+    if (direction_ < 0) {
+      atmosphere_.undo_before_step(state_, direction_, unused, steps_);
+      apply_viscosity(true, true, unused);
+      apply_particle_scale_damping(true, true, unused);
+    }
     throw;
   }
 }

@@ -86,7 +86,7 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
   energy_floor_ = 1e-6 * fluid_mass_of(state_) * scene.signal_speed() * scene.signal_speed();
   energy_watch_.tolerance = scene.energy_tolerance;
   energy_watch_.every = scene.energy_check_every;
-  energy_watch_.dissipative = scene.viscosity > 0;
+  energy_watch_.dissipative = scene.viscosity > 0 || scene.particle_scale_damping > 0;
   energy_watch_.start(energy(), energy_floor_, steps_);
 }
 
@@ -106,6 +106,13 @@ void Simulation<Dim, Number>::set_up_dissipation(const Scene& scene) {
     atmosphere_.reversible_damping.hold_buffers(state_.size());
     info_.terms.push_back(viscosity_.describe());
   }
+  if (scene.particle_scale_damping > 0) {
+    if (!Traits::is_lattice || Dim != 2) throw InputError("sph.particle_scale_damping: needs a 2D scene on a lattice width");
+    particle_scale_damping_ = ParticleScaleDamping<Dim, Number>(
+        scene.particle_scale_damping, scene.particle_scale_radius * scene.spacing, scene.particle_scale_interval, dt_);
+    atmosphere_.reversible_damping.hold_buffers(state_.size());
+    info_.terms.push_back(particle_scale_damping_.describe());
+  }
   if (atmosphere_.reversible_damping.enabled()) {
     for (const std::string& line : atmosphere_.reversible_damping.describe(scene.sponge, scene.lateral_zones)) info_.terms.push_back(line);
   } else {
@@ -116,10 +123,14 @@ void Simulation<Dim, Number>::set_up_dissipation(const Scene& scene) {
 
 template <int Dim, class Number>
 void Simulation<Dim, Number>::relax(long long steps, double damping) {
+  // The relaxed state at t = 0 does not depend on the particle-scale
+  // damping, so a run with it starts where the run without it does.
+  relaxing_ = true;
   for (long long n = 0; n < steps; ++n) {
     step();
     damp_momenta(state_, damping);
   }
+  relaxing_ = false;
   std::ostringstream text;
   text << "relaxation: " << steps << " damped steps (damping " << damping << " per step), max speed left "
        << max_speed() << " m/s";
