@@ -43,9 +43,14 @@ trex=("$cases/trex_reversible.toml" --set "domain.size=[40000.0, 26000.0]" --set
       --set terrain.crest=20000.0 --set terrain.half_width=4000.0 --set initial.relaxation_steps=200
       --set lattice.position_resolution=1e-7)
 trex_steps=(--steps 40)
+# The sponge's channel with the particle-scale damping every 3rd step: both
+# buffered dampings, on every rank the same.
+trex_damped=("$cases/trex_baseline.toml" --set "domain.size=[60000.0, 26000.0]" --set terrain.crest=30000.0
+             --set particles.spacing=1000.0 --set initial.relaxation_steps=20 --set initial.density_matching_sweeps=10
+             --set sph.particle_scale_damping=0.05 --set sph.particle_scale_interval=3 --steps 40)
 
 trex_run=("${trex[@]}" "${trex_steps[@]}")
-for scene in gas2d gas3d vortex dam dam_viscous dam_continuity trex_run; do
+for scene in gas2d gas3d vortex dam dam_viscous dam_continuity trex_run trex_damped; do
   declare -n arguments=$scene
   "$revsph" run "${arguments[@]}" --threads 1 --no-output --json > "$scene.alone.json" 2> "$scene.alone.err"
   check "$scene: runs without mpirun" [ $? -eq 0 ]
