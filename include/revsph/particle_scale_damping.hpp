@@ -138,6 +138,7 @@ private:
       // Cells at least r_f wide (one lattice unit of margin, as the state's grid).
       grid_.build(state.grid.extent_real, radius_ / state.position_quantum, state.grid.periodic, 1.0);
       grid_built_ = true;
+      colour_cells();
     }
     const auto& grid = grid_;
     const auto& particles = state.particles;
@@ -161,7 +162,15 @@ private:
       std::sort(members_.begin() + cell_first_[c], members_.begin() + cell_first_[c + 1],
                 [&](std::uint32_t x, std::uint32_t y) { return particles.id[x] < particles.id[y]; });
     }
-    // Colours: parity per axis, 2 (or 3) per axis.
+    const auto threads = static_cast<std::size_t>(omp_get_max_threads());
+    if (scratch_.size() < threads) scratch_.resize(threads);
+  }
+
+  // The cells grouped by colour: parity per axis, 2 (or 3) per axis. A
+  // function of the grid alone, so it is built once with it.
+  void colour_cells() {
+    const auto& grid = grid_;
+    const std::int64_t cells = grid.cells();
     int colours = 1;
     std::array<int, Dim> colours_on{};
     for (int axis = 0; axis < Dim; ++axis) {
@@ -188,8 +197,6 @@ private:
     for (int k = 0; k < colours; ++k) colour_start_[k + 1] += colour_start_[k];
     fill_.assign(colour_start_.begin(), colour_start_.end() - 1);
     for (std::int64_t c = 0; c < cells; ++c) cells_by_colour_[fill_[colour_of_cell_[c]]++] = c;
-    const auto threads = static_cast<std::size_t>(omp_get_max_threads());
-    if (scratch_.size() < threads) scratch_.resize(threads);
   }
 
   void sweep_colour(State& state, const std::array<std::vector<InformationBuffer>*, Dim>& buffers, int colour,
@@ -404,7 +411,8 @@ private:
   long long swept_ = 0; // particles damped by the current sweep
   CellGrid<Dim> grid_; // cells at least r_f wide, built at the first sweep
   bool grid_built_ = false;
-  // The plan of the last sweep (positions only), kept with its capacity.
+  // The plan of the last sweep (positions only), kept with its capacity;
+  // the colours of the cells (the grid only), built once.
   std::vector<std::int32_t> cell_of_slot_;
   std::vector<std::uint32_t> cell_first_, fill_, members_;
   std::vector<int> colour_of_cell_;
