@@ -609,6 +609,13 @@ void read_flow(const SceneDocument& reader, Scene& scene) {
     for (double u : scene.sounding.wind) fastest = std::max(fastest, std::fabs(u));
     if (fastest > 0.5 * scene.lattice.max_speed) refuse("must stay below half of lattice.max_speed");
   }
+  scene.flow_ramp_time = flow.number("ramp_time", defaults().flow_ramp_time);
+  if (!(scene.flow_ramp_time >= 0) || !std::isfinite(scene.flow_ramp_time)) {
+    flow.fail("ramp_time", "must be a time of at least 0 s (0: the flow starts impulsively)");
+  }
+  if (scene.flow_ramp_time > 0 && !scene.has_flow()) {
+    flow.fail("ramp_time", "ramps the background flow: give flow.velocity or a sounding's wind column");
+  }
   flow.reject_unknown_keys();
 }
 

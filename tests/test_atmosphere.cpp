@@ -3,6 +3,7 @@
 // frequency N = g / sqrt(cp T0).
 #include "helpers.hpp"
 #include "revsph/atmosphere/conveyor.hpp"
+#include "revsph/atmosphere/flow_ramp.hpp"
 #include "revsph/atmosphere/sounding.hpp"
 
 #include <algorithm>
@@ -185,6 +186,67 @@ TEST_CASE("a sounding's wind: U(z) at t = 0, the sponge relaxing toward it, wall
     ground_wall_speed = std::max(ground_wall_speed, moved / (100.0 * scene.time_step()));
   }
   CHECK(ground_wall_speed == doctest::Approx(15.0).epsilon(1e-6));
+}
+
+TEST_CASE("a ramped flow start: at rest at t = 0, U s(t) on the way, U after, walls moved U S(t), bit-reversible") {
+  // trex_baseline on a 60 km channel at dr = 1 km, the flow ramped over 100 s (63 steps).
+  const std::vector<std::string> channel = {"domain.size=[60000.0,26000.0]", "terrain.crest=30000.0",
+                                            "terrain.half_width=4000.0", "particles.spacing=1000.0",
+                                            "initial.relaxation_steps=200"};
+  std::vector<std::string> ramped = channel;
+  ramped.push_back("flow.ramp_time=100.0");
+  const Scene scene = case_scene("trex_baseline", ramped);
+  const FlowRamp ramp{100.0};
+  auto engine = make_engine(scene);
+  const auto mean_gas_u = [](const StateRecord& state) {
+    double sum = 0;
+    std::size_t gas = 0;
+    for (std::size_t i = 0; i < state.size(); ++i) {
+      if (state.kind[i] != 0) continue;
+      sum += state.v[0][i];
+      ++gas;
+    }
+    return sum / static_cast<double>(gas);
+  };
+  const auto ground_walls = [](const StateRecord& state) {
+    std::map<std::uint32_t, double> x;
+    for (std::size_t i = 0; i < state.size(); ++i) {
+      if (state.kind[i] == 1 && state.x[1][i] < 13000.0) x[static_cast<std::uint32_t>(i)] = state.x[0][i];
+    }
+    return x;
+  };
+  const StateRecord start = engine->export_state();
+  const auto walls_before = ground_walls(start);
+  CHECK(std::fabs(mean_gas_u(start)) < 1e-6); // at rest: the impulsive start gives 20 m/s here
+  CHECK(roundtrip(*engine, 90).exact);        // across the ramp's end, with the sponge
+  // Mid-ramp and after: the gas's mean u against U s(t). The sponge, the
+  // terrain's drag and the trapezoidal sum of s' each move it by less than 0.2%.
+  // The roundtrip has brought the engine back to t = 0.
+  for (long long steps : {30LL, 60LL}) {
+    engine->advance(steps);
+    const StateRecord state = engine->export_state();
+    const double t = engine->time();
+    const double expected = 20.0 * ramp.fraction(t);
+    MESSAGE("at t = " << t << " s: mean u " << mean_gas_u(state) << " m/s, U s(t) = " << expected);
+    CHECK(mean_gas_u(state) == doctest::Approx(expected).epsilon(2e-3));
+    double worst = 0;
+    for (const auto& [id, x] : walls_before) {
+      double moved = ground_walls(state).at(id) - x;
+      if (moved < 0) moved += scene.size[0];
+      worst = std::max(worst, std::fabs(moved - 20.0 * ramp.distance_time(t)));
+    }
+    CHECK(worst < 1e-6); // m: each wall where U S(t) puts it
+  }
+  // The same bits on 1 and 2 threads and after a restart in the ramp; the
+  // control: another ramp time moves them.
+  const ThreadsAndRestart runs = threads_and_restart(scene, 25);
+  CHECK(runs.one == runs.two);
+  CHECK(runs.restarted == runs.two);
+  std::vector<std::string> other = channel;
+  other.push_back("flow.ramp_time=110.0");
+  auto control = make_engine(case_scene("trex_baseline", other));
+  control->advance(50);
+  CHECK(control->state_hash() != runs.two);
 }
 
 TEST_CASE("the atmosphere's free run is bit-reversible") {

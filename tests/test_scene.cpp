@@ -342,6 +342,17 @@ TEST_CASE("sph.particle_scale_damping: its keys, and the scenes it is refused in
   refused({"sph.particle_scale_damping=0.01", "lattice.width=double"}, "needs a lattice width");
 }
 
+TEST_CASE("flow.ramp_time: impulsive by default, a time in s, refused without a flow") {
+  const std::string trex = parse_scene_file((std::filesystem::path(REVSPH_CASES_DIR) / "trex_baseline.toml").string(), {}).source_text;
+  CHECK(parse_scene_text(trex, "trex.toml", {}).flow_ramp_time == 0.0);
+  CHECK(parse_scene_text(trex, "trex.toml", {"flow.ramp_time=1800.0"}).flow_ramp_time == 1800.0);
+  auto refused = [&](const std::vector<std::string>& overrides, const std::string& expected) {
+    check_refused(trex, overrides, expected);
+  };
+  refused({"flow.ramp_time=-1.0"}, "flow.ramp_time: must be a time of at least 0 s");
+  refused({"flow.ramp_time=600.0", "flow.velocity=0.0"}, "flow.ramp_time: ramps the background flow");
+}
+
 TEST_CASE("an isothermal gas takes material.sound_speed and runs reversibly") {
   const std::string text = replace(replace(good, "eos = \"liquid\"", "eos = \"isothermal\""), "sound_speed = 10.0",
                                    "sound_speed = 10.0\ndensity = 1.0");

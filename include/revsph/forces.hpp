@@ -4,6 +4,7 @@
 // and the well-balancing lift.
 #pragma once
 
+#include "revsph/atmosphere/sounding.hpp"
 #include "revsph/eos.hpp"
 #include "revsph/failure.hpp"
 #include "revsph/kernels.hpp"
@@ -41,6 +42,13 @@ public:
   BackgroundPressure background;
   double dt = 0;             // s
   double impulse_scale = 0;  // of the impulses evaluated last: (kick fraction of dt) dt / dp
+  // A ramped flow start's body force along x, U(z) rate per unit mass, at
+  // the time the positions stand at (set before each evaluation; rate 0
+  // otherwise). A function of the time index and z: still K(q, t).
+  struct Driving {
+    BackgroundFlow flow;
+    double rate = 0.0; // 1/s
+  } driving;
 
   Forces(const Scene& scene, double time_step) : eos(scene.eos), kernel(scene.kernel), dt(time_step) {
     for (int axis = 0; axis < Dim; ++axis) gravity[axis] = scene.gravity[axis];
@@ -156,6 +164,7 @@ private:
       if (particles.kind[a] != Kind::fluid) continue;
       for (int axis = 0; axis < Dim; ++axis) {
         double acceleration = gravity[axis];
+        if (axis == 0 && driving.rate != 0.0) acceleration += driving.flow.template at_particle<Dim>(state, a) * driving.rate;
         if (axis == Dim - 1 && background.active()) {
           const double rho = state.density_of(a);
           acceleration += background.lift(state.real_coordinate(a, axis), rho);

@@ -151,6 +151,9 @@ struct Scene {
   // along the terrain (positions a function of time: still reversible).
   Terrain terrain;
   double flow_velocity = 0.0; // U, m/s (uniform; a sounding's wind column gives U(z) instead)
+  // T, s: 0 starts the flow impulsively; above 0 the gas starts at rest and
+  // a body force brings it to U(z) over T (atmosphere/flow_ramp.hpp).
+  double flow_ramp_time = 0.0;
   Sponge sponge;
   // [lateral_zones]: relaxation toward U at the periodic channel's ends.
   LateralZones lateral_zones;

@@ -55,7 +55,7 @@ public:
     ensure_forces();
     return energy_of(state_, forces_);
   }
-  double max_speed() const override { return max_speed_of(state_, atmosphere_.flow); }
+  double max_speed() const override { return max_speed_of(state_, atmosphere_.current_flow()); }
   double max_speed_seen() const override { return max_speed_seen_; }
   DissipationReport dissipation() const override { return atmosphere_.reversible_damping.report(); }
   double wave_mode_amplitude() const override {
@@ -90,7 +90,10 @@ private:
   // Forces for a kick of `kick` dt (the first kick of a step unless told
   // otherwise); `sorted` skips the sort when the particles were sorted at
   // these positions.
-  void compute_forces(double kick, bool sorted = false) { forces_.evaluate(state_, kick, sorted, failure_, steps_); }
+  void compute_forces(double kick, bool sorted = false) {
+    forces_.driving = {atmosphere_.flow, atmosphere_.driving_rate()};
+    forces_.evaluate(state_, kick, sorted, failure_, steps_);
+  }
   void compute_forces() { compute_forces(kick_scale_.front()); }
   // The pair viscosity at the dissipation site (see step()).
   void apply_viscosity(bool reversed, bool inverse, FailureSlot& failure) {
@@ -210,12 +213,13 @@ void Simulation<Dim, Number>::drift(double fraction, int sign) {
   if (sign > 0) {
     // Check every particle before moving any: a failing drift moves nothing.
     double largest_squared = 0; // fastest |p - m U|^2 / m^2 seen at this drift, (m/s)^2
+    const BackgroundFlow flow = atmosphere_.current_flow();
 #pragma omp parallel for schedule(static) reduction(max : largest_squared)
     for (std::size_t a = 0; a < count; ++a) {
       if (particles.kind[a] != Kind::fluid) continue;
       const double scale = drift_scale / particles.mass[a];
       const double mass = particles.mass[a];
-      largest_squared = std::max(largest_squared, momentum_squared(state_, a, atmosphere_.flow) / (mass * mass));
+      largest_squared = std::max(largest_squared, momentum_squared(state_, a, flow) / (mass * mass));
       for (int axis = 0; axis < Dim; ++axis) {
         Number d{}, q{};
         if (!displacement(a, axis, scale, d) || !Traits::add(particles.position[axis][a], d, q)) {
@@ -250,7 +254,7 @@ void Simulation<Dim, Number>::drift(double fraction, int sign) {
   // Leapfrog has one drift a step (the flow scenes refuse other
   // integrators): after it the walls stand at the step's end, after its
   // undo at its start.
-  atmosphere_.after_drift(state_, sign > 0 ? signed_steps_ + direction_ : signed_steps_, dt_);
+  atmosphere_.after_drift(state_, sign > 0 ? signed_steps_ + direction_ : signed_steps_);
 }
 
 template <int Dim, class Number>
@@ -360,7 +364,7 @@ void Simulation<Dim, Number>::step() {
     // kick_scale_[stages] == kick_scale_[0]: the impulses stay valid for the
     // next step's first kick (dissipation changes momenta only). A failing
     // damping has taken itself back.
-    atmosphere_.after_step(state_, dt_, direction_, failure_, steps_);
+    atmosphere_.after_step(state_, direction_, failure_, steps_);
     if (direction_ > 0) {
       apply_viscosity(false, false, failure_);
       try {
@@ -368,7 +372,7 @@ void Simulation<Dim, Number>::step() {
       } catch (const RunFailure&) {
         FailureSlot unused;
         apply_viscosity(false, true, unused);
-        if (atmosphere_.damping()) atmosphere_.reversible_damping.apply(state_, atmosphere_.flow, false, true, unused, steps_);
+        atmosphere_.undo_after_step(state_, unused, steps_);
         throw;
       }
     }

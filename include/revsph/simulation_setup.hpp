@@ -23,6 +23,7 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
   }
   info_.lattice = lattice;
   info_.dt = dt_;
+  atmosphere_.dt = dt_;
   info_.support_radius = scene.support_radius();
   if constexpr (!Traits::is_lattice) {
     info_.irreversible_terms.push_back(std::string("plain ") + Traits::name + " state (no lattice): rounding is not reversible");
@@ -49,7 +50,7 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
   if (scene.terrain.enabled) {
     atmosphere_.walls = ConveyedWalls<Dim, Number>(scene, *initial);
     // The same formula as during the run, so a roundtrip ends on the same bits.
-    atmosphere_.walls.place(state_, 0.0, 0, dt_);
+    atmosphere_.walls.place(state_, 0.0, FlowRamp{}, 0, dt_);
   }
   set_up_dissipation(scene);
   const std::vector<double> hydrostatic_by_id = std::move(initial->hydrostatic_pressure);
@@ -79,8 +80,10 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
   if (scene.has_flow()) {
     info_.terms.push_back(start_flow(state_, scene));
     atmosphere_.flow = scene.background_flow();
+    atmosphere_.ramp = FlowRamp{scene.flow_ramp_time};
     atmosphere_.walls_moving = scene.terrain.enabled;
   }
+  atmosphere_.positions_step = 0;
   // The floor: 1e-6 M c^2, about the internal energy of a 0.1% compression
   // of all the fluid; it matters only for scenes that start almost without energy.
   energy_floor_ = 1e-6 * fluid_mass_of(state_) * scene.signal_speed() * scene.signal_speed();
@@ -167,6 +170,7 @@ void Simulation<Dim, Number>::import_state(const StateRecord& record) {
   steps_ = record.steps;
   signed_steps_ = record.signed_steps;
   direction_ = record.direction;
+  atmosphere_.positions_step = signed_steps_;
   compute_forces();
   if (std::isfinite(record.energy_reference) && record.energy_scale > 0) {
     energy_watch_.resume(record.energy_reference, record.energy_scale, steps_);

@@ -1,4 +1,6 @@
 #include "revsph/io/output.hpp"
+
+#include "revsph/atmosphere/flow_ramp.hpp"
 #include "revsph/io/picture.hpp"
 
 #include <cmath>
@@ -194,7 +196,11 @@ std::string RunOutput::picture(const StateRecord& state) {
   std::snprintf(name, sizeof name, "_%09lld_", state.steps);
   const std::string path =
       (std::filesystem::path(directory_) / (scene_.name + name + scene_.picture_field + ".png")).string();
-  write_picture(path, state, scene_.picture_field, picture_frame(scene_));
+  PictureFrame frame = picture_frame(scene_);
+  // u - U against the flow the gas is driven to at this time (a ramped start).
+  const double time = static_cast<double>(state.signed_steps) * scene_.time_step();
+  frame.flow = frame.flow.at_fraction(FlowRamp{scene_.flow_ramp_time}.fraction(time));
+  write_picture(path, state, scene_.picture_field, frame);
   return path;
 }
 

@@ -15,6 +15,7 @@
 #pragma once
 
 #include "revsph/atmosphere/conveyed_walls.hpp"
+#include "revsph/atmosphere/flow_ramp.hpp"
 #include "revsph/atmosphere/reversible_damping.hpp"
 #include "revsph/atmosphere/sponge.hpp"
 #include "revsph/failure.hpp"
@@ -30,23 +31,42 @@ struct Atmosphere {
   LateralZones lateral_zones;
   ReversibleDamping<Dim, Number> reversible_damping; // enabled when the damping is reversible
   BackgroundFlow flow; // U or U(z); none until the flow starts
+  FlowRamp ramp;       // how the flow starts (flow_ramp.hpp)
+  double dt = 0;       // s
+
+  // The time index the positions stand at: set by every drift (and its
+  // undo) and by the start of a run. The walls, the ramp's force and the
+  // damping's reference flow are functions of it.
+  long long positions_step = 0;
+
+  // The flow the gas is driven to at the positions' time: U(z) s(t).
+  BackgroundFlow current_flow() const {
+    return ramp.active() ? flow.at_fraction(ramp.fraction(static_cast<double>(positions_step) * dt)) : flow;
+  }
+  // s'(t) at the positions' time, 1/s: the ramp's body force is m U(z) times this.
+  double driving_rate() const { return ramp.rate(static_cast<double>(positions_step) * dt); }
 
   // A sponge or lateral zones (the buffers may also serve the pair viscosity alone).
   bool damping() const { return sponge.enabled || lateral_zones.enabled; }
-  void after_drift(LatticeState<Dim, Number>& state, long long walls_signed_step, double dt) const {
-    if (walls_moving) walls.place(state, flow.at(0.0), walls_signed_step, dt);
+  void after_drift(LatticeState<Dim, Number>& state, long long walls_signed_step) {
+    positions_step = walls_signed_step;
+    if (walls_moving) walls.place(state, flow.at(0.0), ramp, walls_signed_step, dt);
   }
   void before_step(LatticeState<Dim, Number>& state, int direction, FailureSlot& failure, long long step) {
-    if (direction < 0 && damping()) reversible_damping.apply(state, flow, true, false, failure, step);
+    if (direction < 0 && damping()) reversible_damping.apply(state, current_flow(), true, false, failure, step);
   }
   // Takes back before_step (the step after it failed).
   void undo_before_step(LatticeState<Dim, Number>& state, int direction, FailureSlot& failure, long long step) {
-    if (direction < 0 && damping()) reversible_damping.apply(state, flow, true, true, failure, step);
+    if (direction < 0 && damping()) reversible_damping.apply(state, current_flow(), true, true, failure, step);
   }
-  void after_step(LatticeState<Dim, Number>& state, double dt, int direction, FailureSlot& failure, long long step) {
+  void after_step(LatticeState<Dim, Number>& state, int direction, FailureSlot& failure, long long step) {
     if (!damping()) return;
-    if (!reversible_damping.enabled()) apply_irreversible_damping(state, sponge, lateral_zones, flow, dt);
-    else if (direction > 0) reversible_damping.apply(state, flow, false, false, failure, step);
+    if (!reversible_damping.enabled()) apply_irreversible_damping(state, sponge, lateral_zones, current_flow(), dt);
+    else if (direction > 0) reversible_damping.apply(state, current_flow(), false, false, failure, step);
+  }
+  // Takes back after_step's reversible damping (a later part of the step failed).
+  void undo_after_step(LatticeState<Dim, Number>& state, FailureSlot& failure, long long step) {
+    if (damping()) reversible_damping.apply(state, current_flow(), false, true, failure, step);
   }
 };
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "revsph/atmosphere/conveyor.hpp"
+#include "revsph/atmosphere/flow_ramp.hpp"
 #include "revsph/lattice_state.hpp"
 #include "revsph/scene.hpp"
 #include "revsph/setup.hpp"
@@ -61,9 +62,11 @@ public:
     conveyor_ = WallConveyor(table);
   }
 
-  // The walls where they stand after `signed_step` steps at U (m/s).
-  void place(State& state, double flow_velocity, long long signed_step, double dt) const {
-    const double shift = flow_velocity * static_cast<double>(signed_step) * dt;
+  // The walls where they stand after `signed_step` steps at U (m/s),
+  // started as `ramp` says.
+  void place(State& state, double flow_velocity, const FlowRamp& ramp, long long signed_step, double dt) const {
+    const double shift = ramp.active() ? flow_velocity * ramp.distance_time(static_cast<double>(signed_step) * dt)
+                                       : flow_velocity * static_cast<double>(signed_step) * dt;
     auto& particles = state.particles;
     const std::size_t count = state.size();
     const auto calibration_shift = conveyor_.empty() ? WallConveyor::Shift{} : conveyor_.shift_of(shift);

@@ -57,13 +57,15 @@ std::string match_profile_density(LatticeState<Dim, Number>& state, const Forces
 }
 
 // Impulsive start at t = 0: every gas particle gains m U along x, U(z) at
-// its height for a sounding's wind. Returns the line `info` prints.
+// its height for a sounding's wind. A ramped start leaves the gas at rest
+// (the forces bring it to U). Returns the line `info` prints.
 template <int Dim, class Number>
 std::string start_flow(LatticeState<Dim, Number>& state, const Scene& scene) {
   using Traits = NumberTraits<Number>;
   auto& particles = state.particles;
   const BackgroundFlow flow = scene.background_flow();
-  for (std::size_t a = 0; a < state.size(); ++a) {
+  const bool ramped = scene.flow_ramp_time > 0;
+  for (std::size_t a = 0; a < state.size() && !ramped; ++a) {
     if (particles.kind[a] != Kind::fluid) continue;
     Number& p = particles.momentum[0][a];
     if (!Traits::from_real(Traits::to_double(p) + particles.mass[a] * flow.at_particle<Dim>(state, a) / state.momentum_quantum, p)) {
@@ -71,8 +73,15 @@ std::string start_flow(LatticeState<Dim, Number>& state, const Scene& scene) {
     }
   }
   std::ostringstream text;
-  if (flow.profile) text << "flow: U(z) of the sounding along x from t = 0 (impulsive), " << flow.at(0.0) << " m/s at z = 0";
-  else text << "flow: U = " << scene.flow_velocity << " m/s along x from t = 0 (impulsive)";
+  std::ostringstream start;
+  if (ramped) {
+    start << "from rest at t = 0, driven to it by a body force U(z) s'(t), s = sin^2(pi t / 2T) up to T = "
+          << scene.flow_ramp_time << " s (external work: the energy grows by the flow's kinetic energy)";
+  } else {
+    start << "from t = 0 (impulsive)";
+  }
+  if (flow.profile) text << "flow: U(z) of the sounding along x " << start.str() << ", " << flow.at(0.0) << " m/s at z = 0";
+  else text << "flow: U = " << scene.flow_velocity << " m/s along x " << start.str();
   text
        << (scene.terrain.enabled ? "; wall particles under the terrain conveyed with it, each with the mass and K the wall "
                                    "had at its present place at t = 0"

@@ -140,13 +140,20 @@ private:
 struct BackgroundFlow {
   double uniform = 0.0;                    // m/s, without a profile
   std::shared_ptr<const Sounding> profile; // U(z) from its wind column
+  double fraction = 1.0;                   // of U the gas is at (below 1 while a ramped start runs)
 
   bool active() const { return profile != nullptr || uniform != 0.0; }
-  double at(double z) const { return profile ? profile->wind_at(z) : uniform; }
+  double at(double z) const { return (profile ? profile->wind_at(z) : uniform) * fraction; }
   // U at slot a's height (the height is not computed for a uniform flow).
   template <int Dim, class State>
   double at_particle(const State& state, std::size_t a) const {
-    return profile ? profile->wind_at(state.real_coordinate(a, Dim - 1)) : uniform;
+    return (profile ? profile->wind_at(state.real_coordinate(a, Dim - 1)) : uniform) * fraction;
+  }
+  // The same flow at a fraction of its speed.
+  BackgroundFlow at_fraction(double part) const {
+    BackgroundFlow scaled = *this;
+    scaled.fraction = part;
+    return scaled;
   }
 };
 
