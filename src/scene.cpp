@@ -267,11 +267,23 @@ void read_sph(const SceneDocument& reader, Scene& scene) {
   if (scene.particle_scale_damping < 0) {
     sph.fail("particle_scale_damping", "must not be negative, 1/s (0 switches it off)");
   }
-  scene.particle_scale_radius = sph.number("particle_scale_radius", defaults().particle_scale_radius);
+  const long long order = sph.integer("particle_scale_order", defaults().particle_scale_order);
+  if (order != 2 && order != 4) sph.fail("particle_scale_order", "must be 2 or 4 (the degree of the fit)");
+  scene.particle_scale_order = static_cast<int>(order);
+  // The fit's radius, dr: 2.5 for the quadratic (about 20 neighbours), 3.5
+  // for the quartic (about 36 for its 15 coefficients).
+  const double default_radius = scene.particle_scale_order == 4 ? 3.5 : defaults().particle_scale_radius;
+  scene.particle_scale_radius = sph.number("particle_scale_radius", default_radius);
   scene.particle_scale_interval = sph.integer("particle_scale_interval", defaults().particle_scale_interval);
   if (scene.particle_scale_interval < 1) sph.fail("particle_scale_interval", "must be at least 1 (steps)");
-  if (!(scene.particle_scale_radius >= 1.5)) {
-    sph.fail("particle_scale_radius", "must be at least 1.5 (units of the spacing): a quadratic fit needs the second ring");
+  // On the square lattice a fit of degree P through only P + 1 rows of
+  // particles reproduces any pattern of the rows and damps none of it: the
+  // radius must take in P + 3 rows, more than 1 + P / 2 spacings.
+  const int least_radius = 1 + scene.particle_scale_order / 2;
+  if (!(scene.particle_scale_radius > least_radius)) {
+    sph.fail("particle_scale_radius", "must exceed " + std::to_string(least_radius) + " (units of the spacing) for a fit of degree " +
+                                          std::to_string(scene.particle_scale_order) +
+                                          ": through fewer rows of particles it reproduces every row pattern and damps none");
   }
   sph.reject_unknown_keys();
 }

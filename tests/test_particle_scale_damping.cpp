@@ -29,9 +29,11 @@ Scene damped_channel(const std::vector<std::string>& extra = {}) {
 }
 
 // The atmosphere at rest (20 km x 26 km, dr = 500 m), unrelaxed.
-Scene rest(double rate) {
-  return case_scene("atmosphere_rest", {"initial.relaxation_steps=0", "initial.density_matching_sweeps=10",
-                                        "sph.particle_scale_damping=" + std::to_string(rate)});
+Scene rest(double rate, const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> overrides = {"initial.relaxation_steps=0", "initial.density_matching_sweeps=10",
+                                        "sph.particle_scale_damping=" + std::to_string(rate)};
+  overrides.insert(overrides.end(), extra.begin(), extra.end());
+  return case_scene("atmosphere_rest", overrides);
 }
 
 // The fraction of a horizontal velocity pattern u(z) = A f(z) that one step
@@ -40,8 +42,9 @@ Scene rest(double rate) {
 // x momenta after the step is projected on m f(z) over the gas from 3 to 20
 // km (clear of the walls' one-sided neighbourhoods).
 // The atmosphere at rest with u = A f(z) given to the gas (A = 0.1 m/s).
-std::unique_ptr<Engine> rest_with(double rate, const std::function<double(double)>& pattern, StateRecord* start_out = nullptr) {
-  auto engine = make_engine(rest(rate));
+std::unique_ptr<Engine> rest_with(double rate, const std::function<double(double)>& pattern, StateRecord* start_out = nullptr,
+                                  const std::vector<std::string>& extra = {}) {
+  auto engine = make_engine(rest(rate, extra));
   StateRecord start = engine->export_state();
   const double dp = start.quanta.momentum(), amplitude = 0.1; // m/s
   for (std::size_t i = 0; i < start.size(); ++i) {
@@ -62,9 +65,9 @@ struct Removed {
   double fraction = 0; // of the pattern, projected
   double net = 0;      // |change of total x momentum| / sum of |changes|
 };
-Removed removed_by_one_step(const std::function<double(double)>& pattern) {
+Removed removed_by_one_step(const std::function<double(double)>& pattern, const std::vector<std::string>& extra = {}) {
   StateRecord start;
-  auto damped = rest_with(0.05, pattern, &start);
+  auto damped = rest_with(0.05, pattern, &start, extra);
   auto plain = rest_with(0.0, pattern);
   damped->advance(1);
   plain->advance(1);
@@ -110,8 +113,32 @@ TEST_CASE("particle-scale damping: the 2 dr mode loses about rate dt a step, a 6
   CHECK(short_wave > 0.3 * per_step); // the bound above can fail
 }
 
-TEST_CASE("particle-scale damping with the sponge roundtrips exactly at every width that holds it, every step or every 4th") {
-  for (const std::string variant : {"lattice.width=int64", "lattice.width=checked128", "sph.particle_scale_interval=4"}) {
+TEST_CASE("particle-scale damping of degree 4: the 2 dr mode as fast, a 6.4 km wave far less than with the quadratic") {
+  const double per_step = 1.0 - std::exp(-0.05 * rest(0.05).time_step());
+  const double spacing = 500.0;
+  const std::vector<std::string> quartic = {"sph.particle_scale_order=4"}; // radius 3.5 dr
+  const auto wave_shape = [](double z) { return std::sin(2.0 * pi * z / 6400.0); };
+  const double rows = removed_by_one_step(alternating_rows, quartic).fraction;
+  const double wave = removed_by_one_step(wave_shape, quartic).fraction;
+  const double quadratic_wave = removed_by_one_step(wave_shape).fraction;
+  // Control: a 3 dr wave is not smooth on the fit's scale either.
+  const double short_wave =
+      removed_by_one_step([&](double z) { return std::sin(2.0 * pi * z / (3.0 * spacing)); }, quartic).fraction;
+  MESSAGE("degree 4, removed in one step, in units of 1 - exp(-rate dt): 2 dr rows ", rows / per_step, ", 6.4 km wave ",
+          wave / per_step, " (degree 2: ", quadratic_wave / per_step, "), 3 dr wave ", short_wave / per_step);
+  CHECK(rows > 0.5 * per_step);
+  CHECK(rows < 2.5 * per_step);
+  // A wave damped as (k r_f)^6 instead of (k r_f)^4: on the lattice's
+  // ideal neighbourhood 3.5e-4 against 5.0e-3 of the 2 dr rate.
+  CHECK(std::fabs(wave) < 0.002 * per_step);
+  CHECK(std::fabs(wave) < 0.25 * std::fabs(quadratic_wave));
+  CHECK(short_wave > 0.3 * per_step); // the bounds above can fail
+}
+
+TEST_CASE("particle-scale damping with the sponge roundtrips exactly at every width that holds it, every step or every 4th, "
+          "quadratic or quartic") {
+  for (const std::string variant :
+       {"lattice.width=int64", "lattice.width=checked128", "sph.particle_scale_interval=4", "sph.particle_scale_order=4"}) {
     CAPTURE(variant);
     auto engine = make_engine(damped_channel({variant}));
     const auto& terms = engine->info().terms;

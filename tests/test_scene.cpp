@@ -328,13 +328,22 @@ TEST_CASE("sph.particle_scale_damping: its keys, and the scenes it is refused in
   const Scene damped = parse_scene_text(trex, "trex.toml", {"sph.particle_scale_damping=0.01", "sph.particle_scale_interval=8"});
   CHECK(damped.particle_scale_damping == 0.01);
   CHECK(damped.particle_scale_radius == 2.5);
+  CHECK(damped.particle_scale_order == 2);
   CHECK(damped.particle_scale_interval == 8);
+  // The quartic fit's own default radius, and a radius given beside it.
+  const Scene quartic = parse_scene_text(trex, "trex.toml", {"sph.particle_scale_damping=0.01", "sph.particle_scale_order=4"});
+  CHECK(quartic.particle_scale_order == 4);
+  CHECK(quartic.particle_scale_radius == 3.5);
+  CHECK(parse_scene_text(trex, "trex.toml", {"sph.particle_scale_order=4", "sph.particle_scale_radius=4.0"}).particle_scale_radius == 4.0);
   CHECK(parse_scene_text(trex, "trex.toml", {}).particle_scale_damping == 0.0);
   auto refused = [&](const std::vector<std::string>& overrides, const std::string& expected) {
     check_refused(trex, overrides, expected);
   };
   refused({"sph.particle_scale_damping=-0.01"}, "sph.particle_scale_damping: must not be negative");
-  refused({"sph.particle_scale_radius=1.0"}, "sph.particle_scale_radius: must be at least 1.5");
+  refused({"sph.particle_scale_radius=2.0"}, "sph.particle_scale_radius: must exceed 2 (units of the spacing) for a fit of degree 2");
+  refused({"sph.particle_scale_order=4", "sph.particle_scale_radius=3.0"},
+          "sph.particle_scale_radius: must exceed 3 (units of the spacing) for a fit of degree 4");
+  refused({"sph.particle_scale_order=3"}, "sph.particle_scale_order: must be 2 or 4");
   refused({"sph.particle_scale_damping=0.01", "sph.particle_scale_radius=6.0"}, "sph.particle_scale_radius: must not exceed kernel.support");
   refused({"sph.particle_scale_interval=0"}, "sph.particle_scale_interval: must be at least 1");
   refused({"sph.particle_scale_damping=0.1", "sph.particle_scale_interval=8"}, "rate * particle_scale_interval * dt must stay below 0.5");

@@ -6,15 +6,17 @@
 //
 // The reference. For particle a, the fluid neighbours b within r_f (the
 // scene's `sph.particle_scale_radius` times dr), a itself excluded, in id
-// order, are fitted by weighted least squares with a quadratic polynomial of
-// the separation x_b - x_a (1, x, z, x^2, x z, z^2 in 2D), weights
-// (1 - r^2 / r_f^2)^2; the fit's value at x_a is the reference velocity
-// v_ref, and the integer reference is R_a = round_odd(m_a v_ref / dp). A
-// fit exact to second order reproduces every field with at most quadratic
-// variation, and on a symmetric neighbourhood cubic terms cancel: a smooth
-// wave of wavenumber k is damped as (k dr)^4, the 2 dr mode fully. With
-// too few neighbours for a quadratic (pivot below 1e-8 of its diagonal) the
-// fit is linear; with too few for a line the particle is not damped.
+// order, are fitted by weighted least squares with a polynomial of degree
+// P (`sph.particle_scale_order`, 2 or 4) of the separation x_b - x_a (1,
+// x, z, then the products of each degree: x^2, x z, z^2, x^3, ... in 2D),
+// weights (1 - r^2 / r_f^2)^2; the fit's value at x_a is the reference
+// velocity v_ref, and the integer reference is R_a = round_odd(m_a v_ref /
+// dp). A fit of degree P reproduces every polynomial field of that degree,
+// and on a symmetric neighbourhood the odd terms above it cancel: a smooth
+// wave of wavenumber k is damped as (k r_f)^(P+2), the 2 dr mode fully.
+// With too few neighbours for the degree (a pivot below 1e-8 of its
+// diagonal) the fit falls to degree 2, then 1; with too few for a line the
+// particle is not damped.
 //
 // The squeeze. p_a - R_a is squeezed by the keep factor n / 2^32 =
 // exp(-rate K dt) per axis every K steps (`sph.particle_scale_interval`),
@@ -61,8 +63,44 @@ template <int Dim, class Number>
 class ParticleScaleDamping {
   using Traits = NumberTraits<Number>;
   using State = LatticeState<Dim, Number>;
-  static constexpr int quadratic_terms = 1 + Dim + Dim * (Dim + 1) / 2;
-  static constexpr int linear_terms = 1 + Dim;
+  // The monomials of degree up to P in Dim coordinates: C(P + Dim, Dim).
+  static constexpr int terms_of_degree(int degree) {
+    int terms = 1;
+    for (int k = 1; k <= Dim; ++k) terms = terms * (degree + k) / k;
+    return terms;
+  }
+  static constexpr int linear_terms = terms_of_degree(1);
+  static constexpr int quadratic_terms = terms_of_degree(2);
+  static constexpr int quartic_terms = terms_of_degree(4);
+  // The basis, degree by degree: term t of degree d >= 2 is the product
+  // x_{i1} ... x_{id}, i1 <= ... <= id, in lexicographic order, formed as
+  // its parent term (x_{i1} ... x_{i(d-1)}) times x_{id}.
+  struct Monomials {
+    int parent[quartic_terms] = {};
+    int axis[quartic_terms] = {};
+    int last_axis[quartic_terms] = {}; // the largest index of the product
+    constexpr Monomials() {
+      for (int a = 0; a < Dim; ++a) {
+        parent[1 + a] = 0;
+        axis[1 + a] = a;
+        last_axis[1 + a] = a;
+      }
+      int next = linear_terms;
+      for (int degree = 2, first = 1; degree <= 4; ++degree) {
+        const int end = terms_of_degree(degree - 1);
+        for (int t = first; t < end; ++t) {
+          for (int a = last_axis[t]; a < Dim; ++a) {
+            parent[next] = t;
+            axis[next] = a;
+            last_axis[next] = a;
+            ++next;
+          }
+        }
+        first = end;
+      }
+    }
+  };
+  static constexpr Monomials monomials{};
 
   struct Neighbour {
     std::uint32_t id, slot;
@@ -76,8 +114,9 @@ class ParticleScaleDamping {
 public:
   ParticleScaleDamping() = default;
   // rate: 1/s; radius: r_f, m; interval: steps between sweeps; dt: s.
-  ParticleScaleDamping(double rate, double radius, long long interval, double dt)
-      : enabled_(rate > 0.0), rate_(rate), radius_(radius), interval_(interval),
+  // order: the fit's degree, 2 or 4.
+  ParticleScaleDamping(double rate, int order, double radius, long long interval, double dt)
+      : enabled_(rate > 0.0), rate_(rate), order_(order), radius_(radius), interval_(interval),
         numerator_(keep_factor_numerator(rate * static_cast<double>(interval) * dt)) {}
 
   bool enabled() const { return enabled_; }
@@ -125,7 +164,8 @@ public:
 
   std::string describe() const {
     std::ostringstream text;
-    text << "particle-scale damping at " << rate_ << " 1/s of p - m v_ref, v_ref the quadratic fit of the fluid "
+    text << "particle-scale damping at " << rate_ << " 1/s of p - m v_ref, v_ref the " << (order_ == 4 ? "quartic" : "quadratic")
+         << " fit of the fluid "
          << "neighbours' velocities within " << radius_ << " m, every " << interval_
          << (interval_ == 1 ? " step" : " steps") << ": reversible (buffered), coloured cells, particles in id order";
     return text.str();
@@ -320,9 +360,9 @@ private:
     }
     std::sort(neighbours.begin(), neighbours.end(), [](const Neighbour& x, const Neighbour& y) { return x.id < y.id; });
     std::array<double, Dim> velocity{};
-    if (!fit<quadratic_terms>(state, neighbours, velocity) && !fit<linear_terms>(state, neighbours, velocity)) {
-      return false;
-    }
+    const bool fitted = (order_ == 4 && fit<quartic_terms>(state, neighbours, velocity)) ||
+                        fit<quadratic_terms>(state, neighbours, velocity) || fit<linear_terms>(state, neighbours, velocity);
+    if (!fitted) return false;
     const double mass = particles.mass[a];
     for (int axis = 0; axis < Dim; ++axis) {
       const double value = mass * velocity[axis] / state.momentum_quantum;
@@ -332,17 +372,13 @@ private:
     return true;
   }
 
-  // The basis at x: 1, the coordinates, then the products x_i x_j (i <= j).
+  // The basis at x: 1, the coordinates, then the products of each degree
+  // (monomials): x_i x_j (i <= j), then x_i x_j x_k (i <= j <= k), ...
   template <int Terms>
   static void basis(const std::array<double, Dim>& x, double (&phi)[Terms]) {
     phi[0] = 1.0;
     for (int axis = 0; axis < Dim; ++axis) phi[1 + axis] = x[axis];
-    if constexpr (Terms > 1 + Dim) {
-      int t = 1 + Dim;
-      for (int i = 0; i < Dim; ++i) {
-        for (int j = i; j < Dim; ++j) phi[t++] = x[i] * x[j];
-      }
-    }
+    for (int t = linear_terms; t < Terms; ++t) phi[t] = phi[monomials.parent[t]] * x[monomials.axis[t]];
   }
 
   // The weighted least-squares fit with the first Terms basis functions of
@@ -405,6 +441,7 @@ private:
 
   bool enabled_ = false;
   double rate_ = 0.0;   // 1/s
+  int order_ = 2;       // the fit's degree
   double radius_ = 0.0; // r_f, m
   long long interval_ = 1; // steps from one sweep to the next
   std::uint64_t numerator_ = keep_factor_denominator;

@@ -80,10 +80,13 @@ struct Scene {
   // (pair_viscosity.hpp); 0 switches it off.
   double viscosity = 0.0;
   // [sph] particle_scale_damping: rate (1/s) of the reversible damping of
-  // each fluid particle's velocity towards the quadratic fit of its
+  // each fluid particle's velocity towards the polynomial fit of its
   // neighbours' (particle_scale_damping.hpp); 0 switches it off.
-  // particle_scale_radius: the fit's radius r_f in units of spacing.
+  // particle_scale_order: the fit's degree, 2 or 4.
+  // particle_scale_radius: the fit's radius r_f in units of spacing; its
+  // default depends on the order (default_particle_scale_radius).
   double particle_scale_damping = 0.0;
+  int particle_scale_order = 2;
   double particle_scale_radius = 2.5;
   long long particle_scale_interval = 1; // steps from one sweep to the next
 

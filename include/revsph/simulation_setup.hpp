@@ -112,7 +112,8 @@ void Simulation<Dim, Number>::set_up_dissipation(const Scene& scene) {
   if (scene.particle_scale_damping > 0) {
     if (!Traits::is_lattice || Dim != 2) throw InputError("sph.particle_scale_damping: needs a 2D scene on a lattice width");
     particle_scale_damping_ = ParticleScaleDamping<Dim, Number>(
-        scene.particle_scale_damping, scene.particle_scale_radius * scene.spacing, scene.particle_scale_interval, dt_);
+        scene.particle_scale_damping, scene.particle_scale_order, scene.particle_scale_radius * scene.spacing,
+        scene.particle_scale_interval, dt_);
     atmosphere_.reversible_damping.hold_buffers(state_.size());
     info_.terms.push_back(particle_scale_damping_.describe());
   }
