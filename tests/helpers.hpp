@@ -5,6 +5,7 @@
 #include "revsph/scene.hpp"
 #include "revsph/verify.hpp" // random_gas_text
 
+#include <doctest/doctest.h>
 #include <omp.h>
 
 #include <cstdint>
@@ -31,6 +32,19 @@ inline CompareReport roundtrip(Engine& engine, long long steps) {
   engine.advance(steps);
   engine.flip_momenta();
   return engine.compare_to_reference();
+}
+
+// A damped run taken back: flip, `steps` reversed, flip; then every bit
+// is the start's (state hash `start`) and the buffers are empty again.
+inline void check_comes_back(Engine& engine, long long steps, std::uint64_t start) {
+  engine.flip_momenta();
+  engine.advance(steps);
+  engine.flip_momenta();
+  const CompareReport back = engine.compare_to_reference();
+  CHECK(back.exact);
+  CHECK(back.buffers_differing == 0);
+  CHECK(engine.state_hash() == start);
+  CHECK(engine.dissipation().buffer_bits_total == 0);
 }
 
 // A scene run for 2 n steps on one thread, on two threads, and restarted on

@@ -75,14 +75,7 @@ TEST_CASE("a damped channel roundtrips exactly, buffers included, at every width
     CHECK(damped.damped_particle_steps > 0);
     CHECK(damped.buffer_bits_total > 0);
     CHECK(engine->compare_to_reference().buffers_differing > 0); // the buffers are state: they differ mid-run
-    engine->flip_momenta();
-    engine->advance(200);
-    engine->flip_momenta();
-    const CompareReport back = engine->compare_to_reference();
-    CHECK(back.exact);
-    CHECK(back.buffers_differing == 0);
-    CHECK(engine->state_hash() == start);
-    CHECK(engine->dissipation().buffer_bits_total == 0);
+    check_comes_back(*engine, 200, start);
     CHECK(engine->dissipation().damped_particle_steps == 0);
   }
 }

@@ -153,14 +153,7 @@ TEST_CASE("particle-scale damping with the sponge roundtrips exactly at every wi
     MESSAGE(variant, ": after 150 steps ", damped.buffer_bits_total, " buffer bits in all, at most ",
             damped.buffer_bits_max_particle, " for one particle");
     CHECK(damped.buffer_bits_total > 0);
-    engine->flip_momenta();
-    engine->advance(150);
-    engine->flip_momenta();
-    const CompareReport back = engine->compare_to_reference();
-    CHECK(back.exact);
-    CHECK(back.buffers_differing == 0);
-    CHECK(engine->state_hash() == start);
-    CHECK(engine->dissipation().buffer_bits_total == 0);
+    check_comes_back(*engine, 150, start);
   }
 }
 
