@@ -270,10 +270,8 @@ void read_sph(const SceneDocument& reader, Scene& scene) {
   const long long order = sph.integer("particle_scale_order", defaults().particle_scale_order);
   if (order != 2 && order != 4) sph.fail("particle_scale_order", "must be 2 or 4 (the degree of the fit)");
   scene.particle_scale_order = static_cast<int>(order);
-  // The fit's radius, dr: 2.5 for the quadratic (about 20 neighbours), 3.5
-  // for the quartic (about 36 for its 15 coefficients).
-  const double default_radius = scene.particle_scale_order == 4 ? 3.5 : defaults().particle_scale_radius;
-  scene.particle_scale_radius = sph.number("particle_scale_radius", default_radius);
+  scene.particle_scale_radius =
+      sph.number("particle_scale_radius", Scene::default_particle_scale_radius(scene.particle_scale_order));
   scene.particle_scale_interval = sph.integer("particle_scale_interval", defaults().particle_scale_interval);
   if (scene.particle_scale_interval < 1) sph.fail("particle_scale_interval", "must be at least 1 (steps)");
   // On the square lattice a fit of degree P through only P + 1 rows of

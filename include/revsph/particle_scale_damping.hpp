@@ -75,28 +75,20 @@ class ParticleScaleDamping {
   // The basis, degree by degree: term t of degree d >= 2 is the product
   // x_{i1} ... x_{id}, i1 <= ... <= id, in lexicographic order, formed as
   // its parent term (x_{i1} ... x_{i(d-1)}) times x_{id}.
+  // axis[t] is the last (largest) index of term t's product.
   struct Monomials {
     int parent[quartic_terms] = {};
     int axis[quartic_terms] = {};
-    int last_axis[quartic_terms] = {}; // the largest index of the product
     constexpr Monomials() {
-      for (int a = 0; a < Dim; ++a) {
-        parent[1 + a] = 0;
-        axis[1 + a] = a;
-        last_axis[1 + a] = a;
-      }
+      for (int a = 0; a < Dim; ++a) axis[1 + a] = a; // parent 0: the constant
       int next = linear_terms;
-      for (int degree = 2, first = 1; degree <= 4; ++degree) {
-        const int end = terms_of_degree(degree - 1);
-        for (int t = first; t < end; ++t) {
-          for (int a = last_axis[t]; a < Dim; ++a) {
+      for (int degree = 2; degree <= 4; ++degree) {
+        for (int t = terms_of_degree(degree - 2); t < terms_of_degree(degree - 1); ++t) {
+          for (int a = axis[t]; a < Dim; ++a) {
             parent[next] = t;
-            axis[next] = a;
-            last_axis[next] = a;
-            ++next;
+            axis[next++] = a;
           }
         }
-        first = end;
       }
     }
   };

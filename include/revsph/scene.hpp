@@ -87,7 +87,10 @@ struct Scene {
   // default depends on the order (default_particle_scale_radius).
   double particle_scale_damping = 0.0;
   int particle_scale_order = 2;
-  double particle_scale_radius = 2.5;
+  double particle_scale_radius = default_particle_scale_radius(2);
+  // 2.5 dr for the quadratic (about 20 neighbours), 3.5 dr for the
+  // quartic (about 36 for its 15 coefficients).
+  static constexpr double default_particle_scale_radius(int order) { return order == 4 ? 3.5 : 2.5; }
   long long particle_scale_interval = 1; // steps from one sweep to the next
 
   // [material]
