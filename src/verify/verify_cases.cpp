@@ -18,14 +18,16 @@ Scene random_gas(int dimension, const std::vector<std::string>& overrides) {
   return parse_scene_text(random_gas_text(dimension), "<random_gas>", overrides);
 }
 
-// A small T-REX channel: density matching, relaxation, impulsive flow,
-// conveyed walls over the ridge, and the sponge above 19 km.
-Scene trex_proxy(const std::string& directory, const std::vector<std::string>& extra = {}) {
+// A small T-REX channel (of trex_baseline, or of another channel scene such
+// as trex_sounding): density matching, relaxation, impulsive flow, conveyed
+// walls over the ridge, and the sponge above 19 km.
+Scene trex_proxy(const std::string& directory, const std::vector<std::string>& extra = {},
+                 const std::string& scene = "trex_baseline") {
   std::vector<std::string> overrides = {"domain.size=[60000.0,26000.0]", "terrain.crest=30000.0",
                                         "particles.spacing=1000.0",      "initial.relaxation_steps=50",
                                         "initial.density_matching_sweeps=20"};
   overrides.insert(overrides.end(), extra.begin(), extra.end());
-  return case_scene(directory, "trex_baseline", overrides);
+  return case_scene(directory, scene, overrides);
 }
 
 std::string hex_double(double value) {
@@ -71,8 +73,9 @@ std::vector<VerifyCase> verify_cases(const std::string& directory) {
   scene_case("dam_break_coarse_kahan_li6", "kahan_li6 integrator", "dam_break_coarse", {"time.integrator=kahan_li6"}, 30);
   scene_case("acoustic_box", "standing sound wave", "acoustic_box", {}, 50);
   const auto trex_case = [&](std::string name, std::string what, std::vector<std::string> extra, long long steps,
-                             Mode mode = Mode::run) {
-    cases.push_back({std::move(name), std::move(what), [=] { return trex_proxy(directory, extra); }, steps, mode});
+                             Mode mode = Mode::run, std::string scene = "trex_baseline") {
+    cases.push_back(
+        {std::move(name), std::move(what), [=] { return trex_proxy(directory, extra, scene); }, steps, mode});
   };
   trex_case("trex_proxy", "atmosphere: matching, relaxation, flow, conveyed walls, buffered sponge (exp, sin)", {}, 50);
   trex_case("trex_proxy_irreversible_sponge", "the sponge that discards its bits", {"sponge.reversible=false"}, 50);
@@ -85,6 +88,13 @@ std::vector<VerifyCase> verify_cases(const std::string& directory) {
   trex_case("trex_proxy_table", "a tabulated terrain profile",
             {"terrain.shape=\"table\"", "terrain.profile=[[0.0,0.0],[20000.0,10.0],[30000.0,100.0],[45000.0,30.0],[60000.0,0.0]]"},
             30);
+  trex_case("trex_proxy_particle_scale", "reversible particle-scale damping, quadratic fit (buffered)",
+            {"sph.particle_scale_damping=0.01", "sph.particle_scale_interval=2"}, 40);
+  trex_case("trex_proxy_particle_scale_quartic", "reversible particle-scale damping, quartic fit (buffered)",
+            {"sph.particle_scale_damping=0.01", "sph.particle_scale_interval=2", "sph.particle_scale_order=4"}, 40);
+  trex_case("trex_proxy_flow_ramp", "a gradual flow start, ending within the run", {"flow.ramp_time=40.0"}, 40);
+  trex_case("trex_sounding_proxy", "a sounding: tropopause, sheared wind, walls at the ground wind", {}, 40,
+            Mode::run, "trex_sounding");
   scene_case("dam_break_coarse_viscous_roundtrip", "buffered pair viscosity, forward and back", "dam_break_coarse",
              {"sph.viscosity=0.5"}, 100, Mode::roundtrip);
   scene_case("taylor_green", "periodic vortex (sin, cos at setup)", "taylor_green", {}, 40);
