@@ -5,17 +5,17 @@ displaced and where they stand vertical (overturn).
 Each gas particle keeps its entropy, and the scene starts with level
 isentropes, so a particle's height at t = 0 labels its isentrope: its
 displacement is eta = z(t) - z(0). For every n-th snapshot, over the
-particles within --window of the crest whose isentrope starts between
-1 km and --top:
-- eta binned (--column in x, 2 km by default, 500 m in z at the particle) against Long's
+particles within --window of the crest whose isentrope starts in one of
+the 500 m layers centred on 1 km, 1.5 km, ... below --top (the lattice's
+rows start 500 m apart, near those heights, so each layer holds one row):
+- eta binned (--column in x, 2 km by default; the same layers, by the
+  particle's present height) against Long's
   displacement delta(x, z) at the same particles, Boussinesq (with the
   linear growth exp(z/2H), as tools/mountain_waves.py's form long) and
   density-scaled (form long_density): correlation, rms error over the
   reference's rms, peak ratio;
-- the isentrope spacing: the mean height of each 500 m isentrope layer
-  per column (layers centred on the lattice's rows, which start 500 m
-  apart, so that each layer holds one row); its rise from one layer to the next over 500 m is
-  dz/dz0 (1 at rest, 0 where the isentropes stand vertical, negative where
+- the isentrope spacing: the mean height of each isentrope layer per
+  column; its rise from one layer to the next over 500 m is dz/dz0 (1 at rest, 0 where the isentropes stand vertical, negative where
   they have overturned). Its least value, where, and the share of column
   layers below 0.5; the same for both Long forms (streamlines through the
   same upstream heights, x at the column centres; an overturned Long
@@ -27,7 +27,7 @@ particles within --window of the crest whose isentrope starts between
 With --layers, beneath each row, per 2 km layer: the correlation of eta
 and of w with the density-scaled Long flow, at the particles of the layer.
 
-    PYTHONPATH=tools /usr/bin/python3 bench/trex_baseline/trex_isentropes.py RUN_DIR [--every 4] [--top 19000]
+    PYTHONPATH=tools /usr/bin/python3 bench/trex_baseline/trex_isentropes.py RUN_DIR [--every 4] [--column 1000] [--layers] [--top 19000]
 
 The ridge (h_m, half-width, crest), U, the channel and the sponge bottom
 are the run's scene, read from its snapshots; T = 250 K (the isothermal
