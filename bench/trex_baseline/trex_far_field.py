@@ -13,16 +13,13 @@ without zones: the zones only remove disturbance that would re-enter).
     PYTHONPATH=tools /usr/bin/python3 bench/trex_baseline/trex_far_field.py RUN_DIR [--every 4]
 """
 import argparse
-import glob
-import os
 import sys
 
 import numpy as np
 
-from revsph_tools import revsph
 from revsph_tools.linear_transient import Transient
 from revsph_tools.mountain_waves import read_gas, wrap
-from revsph_tools.snapshot_scene import scene_of
+from revsph_tools.snapshot_scene import run_snapshots
 
 
 def main():
@@ -30,8 +27,7 @@ def main():
     p.add_argument("run")
     p.add_argument("--every", type=int, default=4)
     args = p.parse_args()
-    paths = sorted(glob.glob(os.path.join(args.run, "trex_baseline_0*.h5")))
-    scene = scene_of(revsph.read_snapshot(paths[0]))
+    paths, scene = run_snapshots(args.run, "trex_far_field.py")
     crest, period, flow = scene["terrain"]["crest"], scene["domain"]["size"][0], scene["flow"]["velocity"]
     linear = Transient(flow=flow, sponge_rate=scene.get("sponge", {}).get("rate", 0.005), crest=crest, period=period)
     levels = (linear.z > 1000.0) & (linear.z < 19000.0)

@@ -34,15 +34,13 @@ are the run's scene, read from its snapshots; T = 250 K (the isothermal
 scenes). Run from the repository root.
 """
 import argparse
-import glob
-import os
 
 import numpy as np
 
 from revsph_tools import revsph
 from revsph_tools.long_model import Long
 from revsph_tools.mountain_waves import wrap
-from revsph_tools.snapshot_scene import scene_of
+from revsph_tools.snapshot_scene import run_snapshots
 
 LAYER = 500.0
 FORMS = {"long": "boussinesq", "long_density": "density"}
@@ -99,14 +97,11 @@ def main():
     parser.add_argument("--layers", action="store_true", help="per 2 km layer, eta and w against Long (density-scaled)")
     parser.add_argument("--top", type=float, help="highest upstream height of an isentrope, m (default the sponge bottom)")
     args = parser.parse_args()
-    paths = sorted(glob.glob(os.path.join(args.run, "*_0*.h5")))
-    if not paths:
-        raise SystemExit(f"trex_isentropes.py: no snapshots in {args.run}")
+    paths, scene = run_snapshots(args.run, "trex_isentropes.py")
     first = revsph.read_snapshot(paths[0])
     if first.time != 0.0:
         raise SystemExit(f"trex_isentropes.py: the first snapshot of {args.run} is at t = {first.time} s, not 0: "
                          "the isentropes are labelled by the heights at t = 0")
-    scene = scene_of(first)
     period, crest = scene["domain"]["size"][0], scene["terrain"]["crest"]
     height = float(scene["terrain"].get("height", 100.0))
     half_width = float(scene["terrain"].get("half_width", 10000.0))

@@ -25,14 +25,11 @@ The channel's length and the crest come from each run's scene. Run from the
 repository root.
 """
 import argparse
-import glob
-import os
 
 import numpy as np
 
-from revsph_tools import revsph
 from revsph_tools.mountain_waves import read_gas, wrap
-from revsph_tools.snapshot_scene import scene_of
+from revsph_tools.snapshot_scene import run_snapshots
 
 CELL_X, CELL_Z = 250.0, 1000.0
 LAYERS_KM = (1, 5, 9, 13, 17)
@@ -100,10 +97,7 @@ def main():
     parser.add_argument("--fit-to", type=float, default=5.0, help="h")
     args = parser.parse_args()
     for run in args.runs:
-        paths = sorted(glob.glob(os.path.join(run, "*_0*.h5")))
-        if not paths:
-            raise SystemExit(f"trex_short_waves.py: no snapshots in {run}")
-        scene = scene_of(revsph.read_snapshot(paths[0]))
+        paths, scene = run_snapshots(run, "trex_short_waves.py")
         period, crest = scene["domain"]["size"][0], scene["terrain"]["crest"]
         print(f"# {run}: rms w (m/s) at {args.shortest / 1e3:g}-{args.longest / 1e3:g} km wavelengths; "
               f"layers (km up) x bands (km from the crest)")

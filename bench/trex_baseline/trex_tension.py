@@ -13,13 +13,11 @@ atmosphere (a sounding's B(z) is not modelled here: such runs are refused).
 Run from the repository root.
 """
 import argparse
-import glob
-import os
 
 import numpy as np
 
 from revsph_tools import revsph
-from revsph_tools.snapshot_scene import scene_of
+from revsph_tools.snapshot_scene import run_snapshots
 
 LAYERS_KM = ((0, 4), (4, 8), (8, 12), (12, 16), (16, 19))
 
@@ -29,10 +27,7 @@ def main():
     parser.add_argument("run")
     parser.add_argument("--every", type=int, default=4)
     args = parser.parse_args()
-    paths = sorted(glob.glob(os.path.join(args.run, "*_0*.h5")))
-    if not paths:
-        raise SystemExit(f"trex_tension.py: no snapshots in {args.run}")
-    scene = scene_of(revsph.read_snapshot(paths[0]))
+    paths, scene = run_snapshots(args.run, "trex_tension.py")
     initial, material = scene.get("initial", {}), scene.get("material", {})
     if initial.get("stratification") != "isothermal":
         raise SystemExit(f"trex_tension.py: {args.run} is not an isothermal atmosphere run")

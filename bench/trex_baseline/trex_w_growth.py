@@ -10,14 +10,11 @@ The channel's length and the crest are the run's scene (with its --set
 overrides), read from the snapshots. Run from the repository root.
 """
 import argparse
-import glob
-import os
 
 import numpy as np
 
-from revsph_tools import revsph
 from revsph_tools.mountain_waves import read_gas, wrap
-from revsph_tools.snapshot_scene import scene_of
+from revsph_tools.snapshot_scene import run_snapshots
 
 BANDS_KM = [(-200, -80), (-80, -40), (-40, 0), (0, 40), (40, 80), (80, 200)]
 LAYERS_KM = range(0, 24, 4)
@@ -28,8 +25,7 @@ def main():
     parser.add_argument("run")
     parser.add_argument("--every", type=int, default=4)
     args = parser.parse_args()
-    paths = sorted(glob.glob(os.path.join(args.run, "*_0*.h5")))
-    scene = scene_of(revsph.read_snapshot(paths[0]))
+    paths, scene = run_snapshots(args.run, "trex_w_growth.py")
     period, crest = scene["domain"]["size"][0], scene["terrain"]["crest"]
     print("t_h," + ",".join(f"rms_w_{lo}_{hi}_km" for lo, hi in BANDS_KM) + ","
           + ",".join(f"far_rms_w_{z}_{z + 4}_km" for z in LAYERS_KM) + ",max_abs_w,at_km_from_crest,at_z_km (m/s)")

@@ -2,6 +2,8 @@
 --set overrides applied the way revsph applies them. Shared by the tools
 that read snapshots (dam_break_front.py, acoustic_frequency.py, the T-REX
 analyses)."""
+import glob
+import os
 import tomllib
 
 
@@ -20,3 +22,13 @@ def scene_of(snapshot):
             table = table.setdefault(name, {})
         table[key] = value
     return scene
+
+
+def run_snapshots(folder, tool):
+    """A run folder's snapshots in time order and the scene of the first;
+    exits with one line naming the tool and the folder when it holds none."""
+    from . import revsph
+    paths = sorted(glob.glob(os.path.join(folder, "*_0*.h5")))
+    if not paths:
+        raise SystemExit(f"{tool}: no snapshots in {folder}")
+    return paths, scene_of(revsph.read_snapshot(paths[0]))
