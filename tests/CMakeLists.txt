@@ -44,6 +44,9 @@ add_test(NAME linear_theory COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/l
 # h_m -> 0, the overturning threshold, the boundary condition on the terrain, Long's equation,
 # the flux's constancy and series, and two controls that must fail.
 add_test(NAME long_model COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/long_model.py --self-check)
+# The grid model of the nonlinear start-up (docs/mountain-waves.md): at h_m = 1 m its w after 2 h
+# follows linear_transient's; at N h_m/U = 0.3 it must not (the control).
+add_test(NAME nonlinear_grid_model COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/nonlinear_transient.py --self-check)
 # The w metric itself: exact linear w on displaced particle layers scores
 # exactly when the linear w is taken at the particles (docs/mountain-waves.md, section 3);
 # the Long forms score as the hydrostatic one as h_m -> 0, and not at N h_m/U = 0.3.

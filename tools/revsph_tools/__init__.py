@@ -2,8 +2,9 @@
 
 Reading scenes from snapshots (snapshot_scene; the snapshots themselves
 through revsph.read_snapshot), the linear theory of the mountain waves
-(mountain_waves, linear_transient, flux_profile, flux_arrival) and their
-steady finite-amplitude form (long_model), the
+(mountain_waves, linear_transient, flux_profile, flux_arrival), their
+steady finite-amplitude form (long_model) and a grid model of the
+nonlinear start-up (nonlinear_transient), the
 discrete SPH dispersion (sph_dispersion) and the fits and comparisons of
 the benchmark studies (wave_frequency, acoustic_frequency,
 dam_break_front, trajectory_error).

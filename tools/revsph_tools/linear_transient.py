@@ -52,6 +52,21 @@ R, CP, G, T0, RHO0 = 287.05, 1004.675, 9.81, 250.0, 1.393
 HEIGHTS = [1000.0, 3000.0, 5000.0, 6500.0, 8000.0, 10000.0, 12000.0, 15000.0, 17000.0, 19000.0]  # m, of the flux tables
 
 
+def even_steps(start, end, dt):
+    """The equal steps, none longer than dt, from start to end (none if end is not later)."""
+    steps = int(math.ceil((end - start) / dt - 1e-9))
+    return [(end - start) / steps] * steps if steps > 0 else []
+
+
+def runge_kutta4_step(rates, fields, h):
+    """One classical Runge-Kutta 4 step of d(fields)/dt = rates(*fields) over h: the new fields."""
+    k1 = rates(*fields)
+    k2 = rates(*(f + 0.5 * h * k for f, k in zip(fields, k1)))
+    k3 = rates(*(f + 0.5 * h * k for f, k in zip(fields, k2)))
+    k4 = rates(*(f + h * k for f, k in zip(fields, k3)))
+    return tuple(f + h / 6.0 * (a + 2 * b + 2 * c + d) for f, a, b, c, d in zip(fields, k1, k2, k3, k4))
+
+
 class Transient:
     def __init__(self, flow=20.0, height=100.0, half_width=10000.0, crest=200000.0, period=400000.0,
                  lid=26000.0, sponge_bottom=19000.0, sponge_rate=0.03, temperature=T0,
@@ -99,18 +114,9 @@ class Transient:
         return zeta_rate, b_rate
 
     def advance(self, until, dt):
-        steps = int(math.ceil((until - self.time) / dt - 1e-9))
-        if steps <= 0:
-            return
-        h = (until - self.time) / steps
-        for _ in range(steps):
-            z1, b1 = self._rates(self.zeta, self.b)
-            z2, b2 = self._rates(self.zeta + 0.5 * h * z1, self.b + 0.5 * h * b1)
-            z3, b3 = self._rates(self.zeta + 0.5 * h * z2, self.b + 0.5 * h * b2)
-            z4, b4 = self._rates(self.zeta + h * z3, self.b + h * b3)
-            self.zeta += h / 6.0 * (z1 + 2 * z2 + 2 * z3 + z4)
-            self.b += h / 6.0 * (b1 + 2 * b2 + 2 * b3 + b4)
-        self.time = until
+        for h in even_steps(self.time, until, dt):
+            self.zeta, self.b = runge_kutta4_step(self._rates, (self.zeta, self.b), h)
+        self.time = max(self.time, until)
 
     def steady(self):
         """psi of the steady (t -> infinity) response with the same lid and
