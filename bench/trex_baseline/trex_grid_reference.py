@@ -17,7 +17,11 @@ Last, the grid model's momentum flux M(z)/M_L over the window, and over
 each Long form's.
 
     PYTHONPATH=tools /usr/bin/python3 bench/trex_baseline/trex_grid_reference.py RUN_DIR GRID.npz \\
-        [--windows 7200 10800 10800 14400] [--every 2]
+        [--windows 7200 10800 10800 14400] [--every 2] [--seeded GRID_SEEDED.npz]
+
+--seeded adds the band of a second grid model run (--seed-amplitude at
+--seed-time) beside the first's: whether the wave field amplifies short
+waves of the size the run carries.
 
 The crest, channel length and ridge height come from the run's scene; the
 grid model must have been run for the same ones (checked). Run from the
@@ -103,6 +107,8 @@ def main():
     p.add_argument("--window", type=float, default=40000.0, help="|x - crest|, m")
     p.add_argument("--top", type=float, default=19000.0, help="top of the w bins, m")
     p.add_argument("--every", type=int, default=1, help="every n-th snapshot in the band table")
+    p.add_argument("--seeded", help="a second grid model .npz (the same channel, run with --seed-amplitude): its band "
+                                    "beside the first's in the table")
     args = p.parse_args()
     paths, scene = run_snapshots(args.run, "trex_grid_reference.py")
     period, crest = scene["domain"]["size"][0], scene["terrain"]["crest"]
@@ -118,16 +124,24 @@ def main():
         i = int(np.argmin(np.abs(times - time)))
         return i if abs(times[i] - time) <= 15.0 else None
 
-    print(f"# {args.run} beside {args.grid}: rms w (m/s) at 3-16 km wavelengths, 0-20 km behind the crest")
-    print("t_h," + ",".join(f"run_z{b}_{b + 2},grid_z{b}_{b + 2}" for b in LAYERS_KM))
+    seeded = np.load(args.seeded) if args.seeded else None
+    if seeded is not None and not (np.array_equal(seeded["x"], x) and np.array_equal(seeded["z"], z)):
+        raise SystemExit(f"trex_grid_reference.py: {args.seeded} is not on the grid of {args.grid}")
+    print(f"# {args.run} beside {args.grid}" + (f" and {args.seeded}" if args.seeded else "")
+          + ": rms w (m/s) at 3-16 km wavelengths, 0-20 km behind the crest")
+    print("t_h," + ",".join(f"run_z{b}_{b + 2},grid_z{b}_{b + 2}" + (f",seeded_z{b}_{b + 2}" if args.seeded else "")
+                            for b in LAYERS_KM))
     for path in paths[::args.every]:
         field, time = short_wave_field(path, period, crest, SHORTEST, LONGEST)
         i = grid_index(time)
         if i is None:
             continue
-        run_layers = near_lee_layers(field, period)
-        grid_layers = near_lee_layers(grid_band(w_grid[i], x, z, period, crest), period)
-        print(f"{time / 3600.0:.2f}," + ",".join(f"{a:.3f},{b:.3f}" for a, b in zip(run_layers, grid_layers)))
+        columns = [near_lee_layers(field, period), near_lee_layers(grid_band(w_grid[i], x, z, period, crest), period)]
+        if seeded is not None and i < len(seeded["times"]):
+            columns.append(near_lee_layers(grid_band(seeded["w"][i].astype(float), x, z, period, crest), period))
+        elif seeded is not None:
+            columns.append([float("nan")] * len(LAYERS_KM))
+        print(f"{time / 3600.0:.2f}," + ",".join(",".join(f"{c[k]:.3f}" for c in columns) for k in range(len(LAYERS_KM))))
 
     flow, half_width = scene["flow"]["velocity"], scene["terrain"]["half_width"]
     references = {"hydrostatic linear": Linear(flow, height, half_width, form="hydrostatic"),

@@ -32,11 +32,12 @@ m^2/s: an e-folding of 7 h at a 1 km vertical wavelength, of 300 h at the
 mountain wave's 6.4 km) that keeps the grid-scale noise of the centred
 differences down.
 
-Where it holds: on the 400 km T-REX channel at N h_m/U = 0.3 it runs 8 h.
-On a channel the ground's parcels go round in less than the run (the 100 km
-proxy: every 83 min) they pass the ridge again and again, the wind at the
-ground swings further each time, and the model blows up (at 0.3 after 2.5-4
-h): use the full channel.
+Where it holds: the ground's parcels pass the ridge again each time the
+flow has carried them round the channel, and the wind at the ground swings
+further each time. At N h_m/U = 0.3 on the 100 km proxy channel (a lap
+every 83 min) the model blows up after 2.5-4 h; on the 400 km T-REX
+channel (a lap every 5.6 h) it ran 8 h at 500 m columns and blew up at
+5.6 h at 250 m. A blow-up stops the run with the fields so far written.
 
 What it leaves out against the SPH model: compressibility (sound), the
 terrain's finite height in the lower boundary, the SPH kernel's smoothing.
