@@ -58,8 +58,9 @@ def grid_band(w, x, z, period, crest):
     ix = np.clip((offset / CELL_X).astype(int), 0, columns - 1)
     iz = np.clip((z / CELL_Z).astype(int), 0, rows - 1)
     total, count = np.zeros((columns, rows)), np.zeros((columns, rows))
-    np.add.at(total, (ix[None, :].repeat(len(z), 0), iz[:, None].repeat(len(x), 1)), band)
-    np.add.at(count, (ix[None, :].repeat(len(z), 0), iz[:, None].repeat(len(x), 1)), 1.0)
+    cells = (ix[None, :], iz[:, None])  # every grid point's cell, broadcast over the grid
+    np.add.at(total, cells, band)
+    np.add.at(count, cells, 1.0)
     return np.where(count > 0, total / np.maximum(count, 1.0), 0.0)
 
 

@@ -52,6 +52,15 @@ R, CP, G, T0, RHO0 = 287.05, 1004.675, 9.81, 250.0, 1.393
 HEIGHTS = [1000.0, 3000.0, 5000.0, 6500.0, 8000.0, 10000.0, 12000.0, 15000.0, 17000.0, 19000.0]  # m, of the flux tables
 
 
+def sponge_profile(z, bottom, lid, rate):
+    """The scene's Rayleigh layer at the heights z: tau = rate sin^2(pi/2 (z - z_b)/(z_t - z_b)) above z_b
+    (0 below), 1/s, and its slope d(tau)/dz, 1/(s m)."""
+    s = np.clip((z - bottom) / (lid - bottom), 0.0, 1.0)
+    tau = rate * np.sin(0.5 * math.pi * s) ** 2
+    slope = rate * math.pi / (lid - bottom) * np.sin(0.5 * math.pi * s) * np.cos(0.5 * math.pi * s) * (z > bottom)
+    return tau, slope
+
+
 def even_steps(start, end, dt):
     """The equal steps, none longer than dt, from start to end (none if end is not later)."""
     steps = int(math.ceil((end - start) / dt - 1e-9))
@@ -89,9 +98,7 @@ class Transient:
         eigen = -4.0 / self.dz ** 2 * np.sin(math.pi * np.arange(1, levels) / (2.0 * levels)) ** 2
         self.shift = np.broadcast_to(shift, self.k.shape)
         self.inverse = 1.0 / (eigen[None, :] - self.shift[:, None])
-        s = np.clip((self.z - sponge_bottom) / (lid - sponge_bottom), 0.0, 1.0)
-        self.tau = sponge_rate * np.sin(0.5 * math.pi * s) ** 2
-        self.tau_slope = sponge_rate * math.pi / (lid - sponge_bottom) * np.sin(0.5 * math.pi * s) * np.cos(0.5 * math.pi * s) * (self.z > sponge_bottom)
+        self.tau, self.tau_slope = sponge_profile(self.z, sponge_bottom, lid, sponge_rate)
         self.zeta = np.zeros((modes, levels - 1), complex)
         self.b = np.zeros_like(self.zeta)
         self.time = 0.0

@@ -67,16 +67,14 @@ import sys
 import numpy as np
 from scipy.fft import irfft, rfft
 
-from .linear_transient import even_steps, runge_kutta4_step
-
-R, CP, G, T0, RHO0 = 287.05, 1004.675, 9.81, 250.0, 1.393
+from .linear_transient import CP, G, R, RHO0, T0, even_steps, runge_kutta4_step, sponge_profile
 
 
 class Channel:
     def __init__(self, flow=20.0, height=306.5, half_width=10000.0, crest=200000.0, period=400000.0,
                  lid=26000.0, sponge_bottom=19000.0, sponge_rate=0.005, temperature=T0,
                  dx=250.0, dz=100.0, diffusion=1.0, hyper_time=600.0):
-        self.U, self.lid, self.period, self.crest = flow, lid, period, crest
+        self.U = flow
         self.N = G / math.sqrt(CP * temperature)
         self.H = R * temperature / G
         self.nu = diffusion
@@ -98,10 +96,8 @@ class Channel:
         # it up and blows up); at a quarter of k_c it acts 256 times slower.
         self.hyper = (self.k / self.k[self.nx // 3]) ** 4 / hyper_time
         self.ground_psi = rfft(-RHO0 * flow * self.terrain)
-        s = np.clip((self.z - sponge_bottom) / (lid - sponge_bottom), 0.0, 1.0)
-        self.tau = (sponge_rate * np.sin(0.5 * math.pi * s) ** 2)[:, None]
-        self.tau_slope = (sponge_rate * math.pi / (lid - sponge_bottom) * np.sin(0.5 * math.pi * s)
-                          * np.cos(0.5 * math.pi * s) * (self.z > sponge_bottom))[:, None]
+        tau, tau_slope = sponge_profile(self.z, sponge_bottom, lid, sponge_rate)
+        self.tau, self.tau_slope = tau[:, None], tau_slope[:, None]
         self._factor_streamfunction()
         self.eta_hat = np.zeros((self.levels + 1, len(self.k)), complex)  # the state: modes along x
         self.b_hat = np.zeros_like(self.eta_hat)
@@ -113,13 +109,13 @@ class Channel:
         n = self.levels - 1
         self.below = 1.0 / self.dz ** 2 - 0.5 / (self.H * self.dz)
         self.above = 1.0 / self.dz ** 2 + 0.5 / (self.H * self.dz)
-        diagonal = -2.0 / self.dz ** 2 - self.k ** 2
+        self.diagonal = -2.0 / self.dz ** 2 - self.k ** 2
         self.pivot = np.empty((n, len(self.k)))       # m_j
         self.upper_ratio = np.empty((n, len(self.k)))  # c'_j = above / m_j
-        self.pivot[0] = diagonal
+        self.pivot[0] = self.diagonal
         for j in range(n):
             if j > 0:
-                self.pivot[j] = diagonal - self.below * self.upper_ratio[j - 1]
+                self.pivot[j] = self.diagonal - self.below * self.upper_ratio[j - 1]
             self.upper_ratio[j] = self.above / self.pivot[j]
 
     def streamfunction(self, eta_hat):
@@ -204,11 +200,8 @@ class Channel:
         psi[1:-1, band] = interior * self.rho[1:-1, None]
         w = irfft(-1j * self.k * psi, n=self.nx, axis=1) / self.rho[:, None]
         psi *= amplitude / np.sqrt(np.mean(w ** 2))
-        # eta of that psi: (psi_zz + psi_z/H - k^2 psi) / rho_bar, on the interior levels
-        eta_hat = np.zeros_like(psi)
-        eta_hat[1:-1] = ((psi[2:] - 2.0 * psi[1:-1] + psi[:-2]) / self.dz ** 2
-                         + (psi[2:] - psi[:-2]) / (2.0 * self.dz * self.H) - self.k ** 2 * psi[1:-1]) / self.rho[1:-1, None]
-        self.eta_hat += eta_hat
+        # eta of that psi on the interior levels: the streamfunction's operator applied forward
+        self.eta_hat[1:-1] += (self.below * psi[:-2] + self.diagonal * psi[1:-1] + self.above * psi[2:]) / self.rho[1:-1, None]
 
 
 def stability(model):
