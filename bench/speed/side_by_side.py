@@ -5,6 +5,13 @@ wall_seconds (the step loop, setup excluded), of the whole process's
 elapsed time (setup included) and of particle-steps per second, and the
 ratios.
 
+The order within a round alternates (a then b, then b then a), because on
+this machine whichever command runs first in a pair can be favoured by a
+third; the report gives the ratio of the rounds where a ran first and of
+those where b did, and the median of the rounds' own ratios (robust to a
+change of the machine's speed during the script). A ratio counts when
+these agree.
+
     /usr/bin/python3 bench/speed/side_by_side.py --rounds 3 \\
         --a "build/revsph run cases/perturbed_box.toml --steps 50" \\
         --b "/tmp/revsph_old run cases/perturbed_box.toml --steps 50"
@@ -37,8 +44,9 @@ def main():
     args = p.parse_args()
     results = {"a": [], "b": []}
     hashes = {"a": set(), "b": set()}
-    for _ in range(args.rounds):
-        for name in ("a", "b"):
+    for round_index in range(args.rounds):
+        order = ("a", "b") if round_index % 2 == 0 else ("b", "a")
+        for name in order:
             seconds, rate, state_hash, elapsed = run(getattr(args, name))
             results[name].append((seconds, rate, elapsed))
             hashes[name].add(state_hash)
@@ -53,6 +61,19 @@ def main():
                         "state_hashes": sorted(hashes[name])}
     report["a_over_b_wall_seconds"] = report["a"]["median_wall_seconds"] / report["b"]["median_wall_seconds"]
     report["a_over_b_elapsed_seconds"] = report["a"]["median_elapsed_seconds"] / report["b"]["median_elapsed_seconds"]
+    # Each round's own ratio (its two runs minutes apart at most, so a slow
+    # drift of the machine's speed cancels), and their median.
+    per_round = [results["a"][i][0] / results["b"][i][0] for i in range(args.rounds)]
+    report["a_over_b_wall_seconds_per_round"] = per_round
+    report["a_over_b_wall_seconds_median_of_rounds"] = statistics.median(per_round)
+    # The same ratio from the rounds of each order (round i: a first when i is even).
+    for first, parity in (("a_first", 0), ("b_first", 1)):
+        rounds = range(parity, args.rounds, 2)
+        if len(rounds) == 0:
+            continue
+        a_median = statistics.median(results["a"][i][0] for i in rounds)
+        b_median = statistics.median(results["b"][i][0] for i in rounds)
+        report[f"a_over_b_wall_seconds_{first}"] = a_median / b_median
     print(json.dumps(report, indent=1))
 
 
