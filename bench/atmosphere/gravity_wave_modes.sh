@@ -6,6 +6,11 @@
 # mode (schema: the tool's header, plus tag, particles, steps, wall_s).
 # Usage: bash bench/atmosphere/gravity_wave_modes.sh [TAG] [extra --set arguments...]
 #   TAG names the output (bench/results/gravity_wave_modes_TAG.csv).
+#   MODES="WAVELENGTH:N[:CHANNEL] ..." replaces the five modes (m, mode
+#   number, channel length in m, a whole number of wavelengths; the
+#   wavelength by default). The short waves of the mountain runs, in
+#   channels several wavelengths and kernel supports long:
+#   MODES="3000:8:12000 4000:8:12000 6000:8:12000 8000:8:16000 12000:8:24000".
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 export PYTHONPATH="$PWD/tools${PYTHONPATH:+:$PYTHONPATH}"
@@ -18,10 +23,10 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 mkdir -p bench/results
 first=1
-# wavelength (m), vertical mode n
-for pair in "200000 5" "100000 4" "100000 2" "40000 2" "20000 3"; do
-  set -- $pair
-  wavelength=$1 mode=$2
+# wavelength (m), vertical mode n, channel length (m)
+for triple in ${MODES:-200000:5 100000:4 100000:2 40000:2 20000:3}; do
+  IFS=: read -r wavelength mode channel <<< "$triple"
+  channel=${channel:-$wavelength}
   # About three anelastic periods, at most 4 h of simulated time.
   period=$($python -c "
 import math
@@ -31,9 +36,9 @@ print(2*math.pi/(N*k/math.sqrt(k*k+m*m+1/(4*H*H))))")
   # Simulated time, not a step count, so a scene with another dt (a wider
   # kernel support) covers the same periods.
   until=$($python -c "print(min(14400.0, 3*$period))")
-  dir="$work/mode_${wavelength}_${mode}"
+  dir="$work/mode_${wavelength}_${mode}_${channel}"
   summary=$(${REVSPH:-build/revsph} run cases/gravity_wave_modes.toml --json --threads "${THREADS:-2}" --until "$until" \
-    --set "domain.size=[$wavelength.0, 26000.0]" --set "wave_mode.horizontal_wavelength=$wavelength.0" \
+    --set "domain.size=[$channel.0, 26000.0]" --set "wave_mode.horizontal_wavelength=$wavelength.0" \
     --set "wave_mode.vertical_mode=$mode" --set "output.directory=\"$dir\"" --set "output.every_time=1e9" \
     ${extra[@]+"${extra[@]}"} 2>/dev/null | tail -1)
   header=""
