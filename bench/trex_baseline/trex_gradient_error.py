@@ -2,9 +2,10 @@
 """The zeroth-order error of the SPH gradient in a T-REX run: for every gas
 particle a, E0_a = R |sum_b (m_b / rho_b) grad_a W_ab| over its neighbours b
 (gas and walls, R the kernel support). It is 0 on any regular or uniformly
-strained lattice of equal volumes, and it is the relative error with which
-the pair force takes the gradient of a constant pressure: a measure of how
-far the particle arrangement is from one the SPH sums are exact on.
+strained lattice of equal volumes. Where the neighbours' densities are
+close to a's, the pair force a uniform pressure P exerts on a, which
+should vanish, is about 2 P / (rho_a R) times E0 per unit mass: E0 measures
+how far the particle arrangement is from one the SPH sums are exact on.
 
 For every n-th snapshot of each run folder: the rms of E0 per 2 km layer
 (1-3, 5-7, 9-11, 13-15, 17-19 km) and per band of distance from the crest
