@@ -46,13 +46,16 @@ the wave steep aloft.
 
     /usr/bin/python3 tools/nonlinear_transient.py --height 306.5 --until 28800 --every 900 \\
         --out RESULT.npz [--period 400000 --crest 200000] [--dx 250] [--dz 100] [--dt 4]
-        [--seed-amplitude 0.05 --seed-time 10800]
+        [--seed-amplitude 0.05 --seed-time 10800 [--seed-shortest 3000 --seed-longest 16000]]
+        [--hyper-time 600]
     /usr/bin/python3 tools/nonlinear_transient.py --self-check
 
 --seed-amplitude adds, at --seed-time, a vertical velocity of that rms
-(m/s) at horizontal wavelengths of 3-16 km over the whole channel (random
-phases, fixed seed), to ask whether the wave field at that time amplifies
-short waves of the size the SPH model carries. The .npz holds times (s),
+(m/s) at horizontal wavelengths from --seed-shortest to --seed-longest
+(3-16 km by default) over the whole channel (random phases, fixed seed),
+to ask whether the wave field at that time amplifies short waves of the
+size the SPH model carries. --hyper-time sets the hyperdiffusion's time
+at the cut-off. The .npz holds times (s),
 x and z (m, x from 0 as in the scene), w and u' (m/s) per time on the grid,
 and `failure` (empty, or the blow-up that ended the run, after which the
 fields up to the last output time are kept; exit code 1). Each output time
@@ -217,7 +220,8 @@ def run(args):
     """The run of the command line; the fields up to a blow-up are written too (exit 1 then)."""
     model = Channel(flow=args.flow, height=args.height, half_width=args.half_width, crest=args.crest,
                     period=args.period, lid=args.lid, sponge_bottom=args.sponge_bottom,
-                    sponge_rate=args.sponge_rate, dx=args.dx, dz=args.dz, diffusion=args.diffusion)
+                    sponge_rate=args.sponge_rate, dx=args.dx, dz=args.dz, diffusion=args.diffusion,
+                    hyper_time=args.hyper_time)
     times = np.arange(0.0, args.until + 0.5 * args.every, args.every)
     if args.seed_amplitude > 0.0 and not np.any(np.isclose(times, args.seed_time)):
         raise SystemExit(f"nonlinear_transient.py: --seed-time {args.seed_time} is not one of the output times")
@@ -230,7 +234,7 @@ def run(args):
             print(f"nonlinear_transient.py: {failure}; the fields to t = {done[-1]:.0f} s are written", file=sys.stderr)
             break
         if args.seed_amplitude > 0.0 and math.isclose(t, args.seed_time):
-            model.seed(args.seed_amplitude)
+            model.seed(args.seed_amplitude, shortest=args.seed_shortest, longest=args.seed_longest)
         u, w = model.velocities()
         done.append(t)
         w_all.append(w.astype(np.float32))
@@ -290,7 +294,10 @@ def main(argv=None):
     p.add_argument("--diffusion", type=float, default=1.0, help="nu, m^2/s, vertical")
     p.add_argument("--until", type=float, default=18000.0, help="s")
     p.add_argument("--every", type=float, default=900.0, help="output interval, s")
-    p.add_argument("--seed-amplitude", type=float, default=0.0, help="rms w of the 3-16 km seed, m/s (0: none)")
+    p.add_argument("--hyper-time", type=float, default=600.0, help="s, the hyperdiffusion's damping time at the cut-off")
+    p.add_argument("--seed-amplitude", type=float, default=0.0, help="rms w of the seed, m/s (0: none)")
+    p.add_argument("--seed-shortest", type=float, default=3000.0, help="m, the seed's shortest wavelength")
+    p.add_argument("--seed-longest", type=float, default=16000.0, help="m, the seed's longest wavelength")
     p.add_argument("--seed-time", type=float, default=10800.0, help="s, one of the output times")
     p.add_argument("--out", help="the .npz to write")
     p.add_argument("--self-check", action="store_true")
