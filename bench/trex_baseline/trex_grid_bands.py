@@ -5,7 +5,7 @@ bands of horizontal wavelength, over 1-19 km and over 15-19 km up (where the
 SPH runs' short waves first grow), and per band and height the
 least-squares growth rate of that rms between --fit-from and --fit-to hours.
 
-    /usr/bin/python3 bench/trex_baseline/trex_grid_bands.py GRID.npz [GRID.npz ...]
+    PYTHONPATH=tools /usr/bin/python3 bench/trex_baseline/trex_grid_bands.py GRID.npz [GRID.npz ...]
         [--bands 1000 3000 3000 16000] [--from 2] [--fit-from 3.25] [--fit-to 5]
 
 The channel and the crest come from each file's settings. Run from the
@@ -16,16 +16,15 @@ import json
 
 import numpy as np
 
+from revsph_tools.mountain_waves import band_pass, wrap
+
 HEIGHTS_M = ((1000.0, 19000.0), (15000.0, 19000.0))
 
 
 def band_rms(w, x, z, period, crest, shortest, longest):
     """rms over the near lee of w (rows z, columns x) filtered along x to [shortest, longest], per height range."""
-    spectrum = np.fft.rfft(w, axis=1)
-    wavelength = 1.0 / np.maximum(np.fft.rfftfreq(len(x), x[1] - x[0]), 1e-30)
-    spectrum[:, (wavelength < shortest) | (wavelength > longest)] = 0.0
-    band = np.fft.irfft(spectrum, n=len(x), axis=1)
-    offset = (x - crest + 0.5 * period) % period - 0.5 * period
+    band = band_pass(w, x[1] - x[0], shortest, longest, axis=1)
+    offset = wrap(x - crest, period)
     lee = (offset >= 0.0) & (offset <= 20000.0)
     return [float(np.sqrt(np.mean(band[(z >= z0) & (z < z1)][:, lee] ** 2))) for z0, z1 in HEIGHTS_M]
 

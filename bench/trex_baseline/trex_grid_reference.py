@@ -34,7 +34,7 @@ import sys
 import numpy as np
 from scipy.interpolate import RegularGridInterpolator
 
-from revsph_tools.mountain_waves import RHO0, Linear, LongForm, bin_mean, pattern_metrics, read_gas, window_samples, wrap
+from revsph_tools.mountain_waves import RHO0, Linear, band_pass, LongForm, bin_mean, pattern_metrics, read_gas, window_samples, wrap
 from revsph_tools.snapshot_scene import run_snapshots
 
 sys.path.insert(0, "bench/trex_baseline")
@@ -47,11 +47,7 @@ BIN_X, BIN_Z = 2000.0, 500.0
 
 def grid_band(w, x, z, period, crest):
     """The grid's w filtered to the band, on 250 m columns from crest - period/2 and 1 km rows."""
-    spectrum = np.fft.rfft(w, axis=1)
-    dx = x[1] - x[0]
-    wavelength = 1.0 / np.maximum(np.fft.rfftfreq(len(x), dx), 1e-30)
-    spectrum[:, (wavelength < SHORTEST) | (wavelength > LONGEST)] = 0.0
-    band = np.fft.irfft(spectrum, n=len(x), axis=1)
+    band = band_pass(w, x[1] - x[0], SHORTEST, LONGEST, axis=1)
     # onto the particles' cells: columns of 250 m from crest - period/2, rows of 1 km
     offset = wrap(x - crest, period) + 0.5 * period
     columns, rows = int(round(period / CELL_X)), int(np.ceil(z.max() / CELL_Z))

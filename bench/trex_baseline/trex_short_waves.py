@@ -28,7 +28,7 @@ import argparse
 
 import numpy as np
 
-from revsph_tools.mountain_waves import read_gas, wrap
+from revsph_tools.mountain_waves import band_pass, read_gas, wrap
 from revsph_tools.snapshot_scene import run_snapshots
 
 CELL_X, CELL_Z = 250.0, 1000.0
@@ -47,10 +47,7 @@ def short_wave_field(path, period, crest, shortest, longest):
     np.add.at(total, (ix, iz), v[:, 1])
     np.add.at(count, (ix, iz), 1.0)
     grid = np.where(count > 0, total / np.maximum(count, 1.0), 0.0)
-    spectrum = np.fft.rfft(grid, axis=0)
-    wavelength = 1.0 / np.maximum(np.fft.rfftfreq(columns, CELL_X), 1e-30)
-    spectrum[(wavelength < shortest) | (wavelength > longest)] = 0.0
-    return np.fft.irfft(spectrum, n=columns, axis=0), time
+    return band_pass(grid, CELL_X, shortest, longest, axis=0), time
 
 
 def lee_window(field, period):

@@ -147,6 +147,19 @@ def wrap(dx, period):
     return (dx + 0.5 * period) % period - 0.5 * period
 
 
+def band_pass(field, spacing, shortest, longest, axis=0):
+    """field (periodic along axis, samples `spacing` m apart) keeping only the
+    horizontal wavelengths from shortest to longest, m."""
+    count = field.shape[axis]
+    spectrum = np.fft.rfft(field, axis=axis)
+    wavelength = 1.0 / np.maximum(np.fft.rfftfreq(count, spacing), 1e-30)
+    outside = (wavelength < shortest) | (wavelength > longest)
+    index = [slice(None)] * field.ndim
+    index[axis] = outside
+    spectrum[tuple(index)] = 0.0
+    return np.fft.irfft(spectrum, n=count, axis=axis)
+
+
 def transient_w(args, cx, cz, times):
     """Linear w on the bin centres and M(z)/M_L, averaged over the snapshot
     times, from the initial-value problem (impulsive start at t = 0)."""
