@@ -17,6 +17,7 @@ namespace {
 int this_rank = 0;
 int rank_count = 1;
 double seconds_communicating = 0.0;
+bool split = false;
 
 #ifdef REVSPH_WITH_MPI
 bool joined = false;
@@ -168,6 +169,13 @@ void sum(int128* values, std::size_t count) {
 #endif
 }
 
+void sum(ExactSum& partial) {
+  if (rank_count <= 1) return;
+  auto& bins = partial.carried_bins();
+  sum(bins.data(), bins.size());
+  if (any(partial.has_nonfinite())) partial.add_nonfinite();
+}
+
 bool any(bool value) {
 #ifdef REVSPH_WITH_MPI
   if (rank_count <= 1) return value;
@@ -278,6 +286,35 @@ void agree_on_failure(FailureSlot& failure) {
   (void)failure;
 #endif
 }
+
+void send_receive(int to, const void* data, std::size_t bytes, int from, std::vector<std::byte>& received) {
+  received.clear();
+#ifdef REVSPH_WITH_MPI
+  if (rank_count <= 1) return;
+  if (bytes > static_cast<std::size_t>(INT32_MAX)) throw std::runtime_error("rank exchange: more than 2 GiB to one rank");
+  const int partner_to = to < 0 ? MPI_PROC_NULL : to;
+  const int partner_from = from < 0 ? MPI_PROC_NULL : from;
+  std::uint64_t outgoing = bytes, incoming = 0;
+  timed([&] {
+    MPI_Sendrecv(&outgoing, 1, MPI_UINT64_T, partner_to, 1, &incoming, 1, MPI_UINT64_T, partner_from, 1, MPI_COMM_WORLD,
+                 MPI_STATUS_IGNORE);
+  });
+  if (from < 0) incoming = 0;
+  received.resize(incoming);
+  timed([&] {
+    MPI_Sendrecv(data, static_cast<int>(bytes), MPI_BYTE, partner_to, 2, received.data(), static_cast<int>(incoming),
+                 MPI_BYTE, partner_from, 2, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  });
+#else
+  (void)to;
+  (void)data;
+  (void)bytes;
+  (void)from;
+#endif
+}
+
+void set_state_split(bool value) { split = value; }
+bool state_split() { return split && rank_count > 1; }
 
 double communication_seconds() { return seconds_communicating; }
 

@@ -16,7 +16,8 @@ add_executable(revsph_tests
   test_information_buffer.cpp
   test_dissipation.cpp
   test_particle_scale_damping.cpp
-  test_footprint.cpp)
+  test_footprint.cpp
+  test_exact_sum.cpp)
 target_link_libraries(revsph_tests PRIVATE revsph_core doctest::doctest)
 target_include_directories(revsph_tests PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(revsph_tests PRIVATE REVSPH_CASES_DIR="${CMAKE_SOURCE_DIR}/cases"

@@ -7,6 +7,9 @@
 # written on 3 ranks and continued on 2, the same failure step and
 # particle on 1 and 3 ranks, and the golden hashes of `revsph verify` on 3
 # ranks. The control: a changed seed changes the hash at every rank count.
+# The scenes whose terms allow it split the state between the ranks
+# (slabs); their particles migrate between ranks, across the periodic
+# seam too.
 # Skipped (exit 77) when the binary was built without MPI.
 . "$(dirname "$0")/cli_helpers.sh" "$@"
 
@@ -67,6 +70,22 @@ for scene in gas2d gas3d vortex dam dam_viscous dam_continuity trex_run trex_dam
   unset -n arguments
 done
 check "gas2d on 3 ranks: every rank has particles" [ "$(field gas2d.3.json rank_particles_min)" -gt 0 ]
+# Which runs split the state (each rank owns its slab's particles) and
+# which hold it whole on every rank (their terms go in one global order).
+for scene in gas2d gas3d vortex dam trex_run; do
+  check "$scene on 3 ranks: the state is split in slabs" [ "$(field "$scene.3.json" rank_layout)" = "slabs" ]
+done
+for scene in dam_viscous dam_continuity trex_damped; do
+  check "$scene on 3 ranks: the state is whole on every rank, and says why" \
+    grep -q '"rank_layout":"replicated: ' "$scene.3.json"
+done
+# The vortex's particles change owner, some across the periodic seam,
+# and its roundtrips above came back exactly on every rank count.
+for k in 2 3 4; do
+  check "vortex on $k ranks: particles migrated between ranks" [ "$(field vortex.$k.json rank_migrations)" -gt 0 ]
+  check "vortex on $k ranks: particles migrated across the periodic seam" \
+    [ "$(field vortex.$k.json rank_migrations_across_seam)" -gt 0 ]
+done
 
 # The control: another seed jitters the particles differently.
 for k in 1 2 3 4; do

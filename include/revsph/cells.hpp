@@ -110,8 +110,9 @@ struct CellGrid {
   }
 
   // This rank's cells, [rank_first_cell, rank_end_cell): whole layers, the
-  // layers split between the ranks by particle count (ranks.hpp). The pair
-  // loop visits the pairs of these cells only.
+  // layers split between the ranks by particle count (ranks.hpp), or the
+  // layers a rank owns when the state is split (slabs.hpp). The pair loop
+  // visits the pairs of these cells only.
   std::int64_t rank_first_cell = 0, rank_end_cell = 0;
 
   static constexpr std::int64_t slabs_per_thread = 8;
@@ -120,9 +121,12 @@ struct CellGrid {
   // there are fewer layers than 2 a thread.
   // Called at every sort: the vectors keep their capacity.
   void plan_slabs(int threads, int rank = 0, int ranks = 1) {
-    const std::int64_t per_layer = cells_per_layer();
     split_layers(0, count[Dim - 1], ranks, rank_layers_);
-    const std::int64_t first = rank_layers_[rank], end = rank_layers_[rank + 1];
+    plan_layers(threads, rank_layers_[rank], rank_layers_[rank + 1]);
+  }
+  // The same for the given layers [first, end) of this rank.
+  void plan_layers(int threads, std::int64_t first, std::int64_t end) {
+    const std::int64_t per_layer = cells_per_layer();
     rank_first_cell = first * per_layer;
     rank_end_cell = end * per_layer;
     // Up to slabs_per_thread slabs a thread, at least one layer each: the
@@ -162,8 +166,14 @@ struct CellGrid {
   // parts are empty.
   void split_layers(std::int64_t first, std::int64_t end, std::int64_t parts, std::vector<std::int64_t>& bounds) const {
     const std::int64_t per_layer = cells_per_layer();
-    const double low = start[first * per_layer];
-    const double total = start[end * per_layer] - low;
+    balanced_layers(first, end, parts, [&](std::int64_t layer) { return start[layer * per_layer]; }, bounds);
+  }
+  // The same from `before(layer)`, the particles in the layers below `layer`.
+  template <class Before>
+  static void balanced_layers(std::int64_t first, std::int64_t end, std::int64_t parts, Before&& before,
+                              std::vector<std::int64_t>& bounds) {
+    const double low = static_cast<double>(before(first));
+    const double total = static_cast<double>(before(end)) - low;
     bounds.clear();
     bounds.push_back(first);
     std::int64_t previous = first;
@@ -173,9 +183,9 @@ struct CellGrid {
       if (end - first >= parts) {
         // At least one layer per part, leaving one for every part after.
         layer = previous + 1;
-        while (layer < end - (parts - s) && start[layer * per_layer] < target) ++layer;
+        while (layer < end - (parts - s) && static_cast<double>(before(layer)) < target) ++layer;
       } else {
-        while (layer < end && start[layer * per_layer] < target) ++layer;
+        while (layer < end && static_cast<double>(before(layer)) < target) ++layer;
       }
       bounds.push_back(layer);
       previous = layer;
@@ -185,31 +195,35 @@ struct CellGrid {
 
   std::vector<std::int64_t> rank_layers_; // the ranks' layer boundaries, ranks + 1
 
-  // Cell of a lattice coordinate q in [0, extent): floor(q * count / extent),
-  // exact in 128-bit integers.
+  // Cell of a lattice coordinate q in [0, extent): floor(q * count / extent)
+  // per axis, exact in 128-bit integers.
   template <class Number>
   std::int64_t cell_of(const std::array<Number, Dim>& q) const {
     std::int64_t linear = 0, stride = 1;
     for (int axis = 0; axis < Dim; ++axis) {
-      std::int64_t j;
-      if constexpr (NumberTraits<Number>::is_lattice) {
-        // floor(value * count / extent), exactly, without a 128-bit division
-        // (a library call, about a tenth of the sort): a double estimate,
-        // off by at most one, corrected with exact 128-bit products.
-        const int128 value = NumberTraits<Number>::widen(q[axis]);
-        const int128 scaled = value * count[axis];
-        j = static_cast<std::int64_t>(static_cast<double>(value) * cells_per_quantum[axis]);
-        while (j > 0 && static_cast<int128>(j) * extent[axis] > scaled) --j;
-        while (static_cast<int128>(j + 1) * extent[axis] <= scaled) ++j;
-      } else {
-        j = static_cast<std::int64_t>(std::floor(NumberTraits<Number>::to_double(q[axis]) * static_cast<double>(count[axis]) /
-                                                 static_cast<double>(extent_real[axis])));
-      }
-      j = std::min<std::int64_t>(std::max<std::int64_t>(j, 0), count[axis] - 1);
-      linear += j * stride;
+      linear += index_along(axis, q[axis]) * stride;
       stride *= count[axis];
     }
     return linear;
+  }
+  // The cell index along one axis; along the last axis, the layer.
+  template <class Number>
+  std::int64_t index_along(int axis, const Number& q) const {
+    std::int64_t j;
+    if constexpr (NumberTraits<Number>::is_lattice) {
+      // floor(value * count / extent), exactly, without a 128-bit division
+      // (a library call, about a tenth of the sort): a double estimate,
+      // off by at most one, corrected with exact 128-bit products.
+      const int128 value = NumberTraits<Number>::widen(q);
+      const int128 scaled = value * count[axis];
+      j = static_cast<std::int64_t>(static_cast<double>(value) * cells_per_quantum[axis]);
+      while (j > 0 && static_cast<int128>(j) * extent[axis] > scaled) --j;
+      while (static_cast<int128>(j + 1) * extent[axis] <= scaled) ++j;
+    } else {
+      j = static_cast<std::int64_t>(std::floor(NumberTraits<Number>::to_double(q) * static_cast<double>(count[axis]) /
+                                               static_cast<double>(extent_real[axis])));
+    }
+    return std::min<std::int64_t>(std::max<std::int64_t>(j, 0), count[axis] - 1);
   }
   std::array<double, Dim> extent_real{}; // box extent in state units, for the float reference
   std::array<double, Dim> cells_per_quantum{}; // count / extent, the estimate cell_of corrects

@@ -6,12 +6,16 @@
 #pragma once
 
 #include "revsph/engine.hpp"
+#include "revsph/exact_sum.hpp"
 #include "revsph/forces.hpp"
+#include "revsph/ranks.hpp"
 #include "revsph/lattice_state.hpp"
 #include "revsph/state_views.hpp"
 
 #include <boost/multiprecision/cpp_int.hpp>
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <span>
 #include <sstream>
 #include <string>
@@ -34,27 +38,38 @@ double momentum_squared(const LatticeState<Dim, Number>& state, std::size_t a, c
   return p2;
 }
 
+// The energies as order-independent sums (exact_sum.hpp), so the report
+// and the energy check have the same bits however the particles are
+// ordered or split; `over_ranks`: this rank's particles are its share of
+// the state, and the sums are taken over all ranks.
 template <int Dim, class Number>
-EnergyReport energy_of(const LatticeState<Dim, Number>& state, const Forces<Dim, Number>& forces) {
+EnergyReport energy_of(const LatticeState<Dim, Number>& state, const Forces<Dim, Number>& forces, bool over_ranks = false) {
   using Traits = NumberTraits<Number>;
-  EnergyReport report;
+  ExactSum kinetic, internal_fluid, gravitational, wall, background;
   const auto& particles = state.particles;
   for (std::size_t a = 0; a < particles.size(); ++a) {
     const double mass = particles.mass[a];
     const double rho = state.density_of(a);
     double internal = mass * forces.eos.internal_energy(rho, particles.eos_constant[a]);
     if (particles.kind[a] == Kind::wall && forces.eos.type == EosType::liquid && rho < particles.eos_constant[a]) internal = 0;
-    if (forces.background.active()) report.background += forces.background.energy(mass, state.real_coordinate(a, Dim - 1), rho);
+    if (forces.background.active()) background.add(forces.background.energy(mass, state.real_coordinate(a, Dim - 1), rho));
     if (particles.kind[a] == Kind::wall) {
-      report.wall += internal;
+      wall.add(internal);
       continue;
     }
-    report.internal += internal;
+    internal_fluid.add(internal);
     for (int axis = 0; axis < Dim; ++axis) {
       const double x = Traits::to_double(particles.position[axis][a]) * state.position_quantum;
-      report.gravitational -= mass * forces.gravity[axis] * x;
+      gravitational.add(-(mass * forces.gravity[axis] * x));
     }
-    report.kinetic += momentum_squared(state, a) / (2.0 * mass);
+    kinetic.add(momentum_squared(state, a) / (2.0 * mass));
+  }
+  EnergyReport report;
+  for (auto [sum, value] : {std::pair{&kinetic, &report.kinetic}, std::pair{&internal_fluid, &report.internal},
+                            std::pair{&gravitational, &report.gravitational}, std::pair{&wall, &report.wall},
+                            std::pair{&background, &report.background}}) {
+    if (over_ranks) ranks::sum(*sum);
+    *value = sum->value();
   }
   return report;
 }
@@ -79,26 +94,45 @@ double max_speed_of(const LatticeState<Dim, Number>& state, const BackgroundFlow
 }
 
 // The fluid particle of largest kinetic energy (plain momentum); ties and
-// NaN go to the smallest id, whatever the slot order.
+// NaN go to the smallest id, whatever the slot order; `over_ranks`: of all
+// ranks' shares.
 template <int Dim, class Number>
-std::int64_t most_energetic_particle(const LatticeState<Dim, Number>& state) {
+std::int64_t most_energetic_particle(const LatticeState<Dim, Number>& state, bool over_ranks = false) {
   double largest = -1;
   std::int64_t found = 0;
+  auto consider = [&](double kinetic, std::int64_t id) {
+    if (kinetic > largest || (kinetic == largest && id < found)) {
+      largest = kinetic;
+      found = id;
+    }
+  };
   for (std::size_t a = 0; a < state.size(); ++a) {
     if (state.particles.kind[a] != Kind::fluid) continue;
-    const double kinetic = momentum_squared(state, a) / (2.0 * state.particles.mass[a]);
-    if (kinetic > largest || (kinetic == largest && state.particles.id[a] < found)) {
-      largest = kinetic;
-      found = state.particles.id[a];
+    consider(momentum_squared(state, a) / (2.0 * state.particles.mass[a]), state.particles.id[a]);
+  }
+  if (over_ranks) {
+    struct Candidate {
+      double kinetic;
+      std::int64_t id;
+    } mine{largest, found};
+    std::vector<std::byte> all;
+    ranks::gather_all_bytes(&mine, sizeof mine, all);
+    largest = -1;
+    found = 0;
+    for (std::size_t at = 0; at + sizeof(Candidate) <= all.size(); at += sizeof(Candidate)) {
+      Candidate candidate;
+      std::memcpy(&candidate, all.data() + at, sizeof candidate);
+      if (candidate.kinetic >= 0) consider(candidate.kinetic, candidate.id);
     }
   }
   return found;
 }
 
 // Total fluid momentum per axis: exact integers (lattice units) for the
-// lattice, a double sum for the float reference.
+// lattice, a double sum for the float reference (one rank only);
+// `over_ranks`: of all ranks' shares.
 template <int Dim, class Number>
-std::vector<std::string> total_momentum_of(const LatticeState<Dim, Number>& state) {
+std::vector<std::string> total_momentum_of(const LatticeState<Dim, Number>& state, bool over_ranks = false) {
   using Traits = NumberTraits<Number>;
   std::vector<std::string> result;
   for (int axis = 0; axis < Dim; ++axis) {
@@ -111,6 +145,19 @@ std::vector<std::string> total_momentum_of(const LatticeState<Dim, Number>& stat
         value <<= 64;
         value += static_cast<std::uint64_t>(wide);
         sum += value;
+      }
+      if (over_ranks) {
+        // The ranks' sums as decimal text, one after another, each ended by a NUL.
+        const std::string mine = sum.str();
+        std::vector<std::byte> all;
+        ranks::gather_all_bytes(mine.c_str(), mine.size() + 1, all);
+        sum = 0;
+        const char* text = reinterpret_cast<const char*>(all.data());
+        for (std::size_t at = 0; at < all.size();) {
+          const std::string part(text + at);
+          sum += boost::multiprecision::cpp_int(part);
+          at += part.size() + 1;
+        }
       }
       result.push_back(sum.str());
     } else {
@@ -127,19 +174,26 @@ std::vector<std::string> total_momentum_of(const LatticeState<Dim, Number>& stat
   return result;
 }
 
-// Bounding box of the fluid particles, m, in box coordinates.
+// Bounding box of the fluid particles, m, in box coordinates (zero when
+// there are none); `over_ranks`: of all ranks' shares.
 template <int Dim, class Number>
-std::pair<Vector3, Vector3> fluid_bounds_of(const LatticeState<Dim, Number>& state) {
-  Vector3 lower{0, 0, 0}, upper{0, 0, 0};
-  bool first = true;
+std::pair<Vector3, Vector3> fluid_bounds_of(const LatticeState<Dim, Number>& state, bool over_ranks = false) {
+  const double none = std::numeric_limits<double>::infinity();
+  Vector3 lower{none, none, none}, upper{-none, -none, -none};
   for (std::size_t a = 0; a < state.size(); ++a) {
     if (state.particles.kind[a] != Kind::fluid) continue;
     for (int axis = 0; axis < Dim; ++axis) {
       const double x = state.real_coordinate(a, axis);
-      lower[axis] = first ? x : std::min(lower[axis], x);
-      upper[axis] = first ? x : std::max(upper[axis], x);
+      lower[axis] = std::min(lower[axis], x);
+      upper[axis] = std::max(upper[axis], x);
     }
-    first = false;
+  }
+  for (int axis = 0; axis < 3; ++axis) {
+    if (over_ranks) {
+      lower[axis] = -ranks::largest(-lower[axis]);
+      upper[axis] = ranks::largest(upper[axis]);
+    }
+    if (axis >= Dim || lower[axis] == none) lower[axis] = upper[axis] = 0;
   }
   return {lower, upper};
 }

@@ -56,6 +56,10 @@ struct EngineInfo {
   std::vector<std::string> irreversible_terms; // empty when bit-reversible
   std::vector<std::string> terms;              // optional conservative terms in use (info lists them)
   std::vector<std::string> setup_steps;        // irreversible preparation before t = 0 (relaxation)
+  // How several ranks share the run (parallel.md): "slabs" (each rank owns
+  // the particles of its layers), "replicated: <why>" (each holds them
+  // all), or empty on one rank.
+  std::string rank_layout;
 };
 
 // The whole state of a run, in particle-id order, as snapshots hold it.
@@ -154,8 +158,11 @@ public:
   virtual double energy_change_max() const = 0;
   // This rank's share of the pair loop at the last sort (ranks.hpp): the
   // particles of its cells and the candidate pairs it tests.
+  // On a split state also the particles it has passed to another rank
+  // since the engine was made, and those that crossed the periodic seam.
   struct RankLoad {
     std::int64_t particles = 0, pair_candidates = 0;
+    std::int64_t migrated = 0, migrated_across_seam = 0;
   };
   virtual RankLoad rank_load() const = 0;
   // The energy check now, as advance() and flip_momenta() run it: past the
@@ -172,6 +179,12 @@ public:
   virtual double time() const = 0; // s, signed: reversed steps count back
   virtual int direction() const = 0;
   virtual StateRecord export_state() = 0;
+  // Collective on several ranks: afterwards every rank holds the whole
+  // state, with its forces, until the next advance() splits it again, so
+  // one rank alone may read it (the output of rank 0). A no-op on one rank
+  // and on a state that is not split. The whole-state reads here
+  // (state_hash, export_state, ...) gather first by themselves.
+  virtual void gather() = 0;
   // Replaces the state with a record of the same scene (same particles,
   // width and quanta); throws InputError naming what does not match.
   virtual void import_state(const StateRecord& record) = 0;

@@ -7,6 +7,14 @@
 
 namespace revsph {
 
+struct FailureSlot;
+namespace ranks {
+// ranks.hpp: while the state is split, every rank's failures are agreed
+// before any rank raises one.
+bool state_split();
+void agree_on_failure(FailureSlot& failure);
+} // namespace ranks
+
 struct RunFailure : std::runtime_error {
   std::string cause;
   long long step;
@@ -33,7 +41,10 @@ struct FailureSlot {
       }
     }
   }
+  // Collective while the state is split between ranks (every rank calls it
+  // at the same point of the step): the failure is the one of all ranks.
   void raise_if_failed(long long step) {
+    if (ranks::state_split()) ranks::agree_on_failure(*this);
     if (failed) {
       failed = false;
       throw RunFailure(cause, step, particle_id);

@@ -12,6 +12,7 @@
 #include "revsph/neighbour_loop.hpp"
 #include "revsph/ranks.hpp"
 #include "revsph/scene.hpp"
+#include "revsph/slabs.hpp"
 #include "revsph/terms/background_pressure.hpp"
 #include "revsph/terms/density.hpp"
 #include "revsph/terms/pressure.hpp"
@@ -49,6 +50,15 @@ public:
     BackgroundFlow flow;
     double rate = 0.0; // 1/s
   } driving;
+  // The split of the state between the ranks (slabs.hpp), used while
+  // state.ownership.split is set.
+  Slabs<Dim, Number> slabs;
+  // This rank's share of the pair loop at the last evaluation of a split
+  // state: its own particles and the candidate pairs it tested.
+  struct SplitLoad {
+    bool known = false;
+    std::int64_t particles = 0, pair_candidates = 0;
+  } split_load;
 
   Forces(const Scene& scene, double time_step) : eos(scene.eos), kernel(scene.kernel), dt(time_step) {
     for (int axis = 0; axis < Dim; ++axis) gravity[axis] = scene.gravity[axis];
@@ -84,12 +94,39 @@ public:
 
   // Sort (unless `sorted`: the particles were sorted at these positions),
   // density, pressure and impulses at the current q, for a kick of `kick` dt.
+  // On a split state the particles are exchanged first and the ghosts
+  // dropped at the end (slabs.hpp); `sorted` is never set then.
   void evaluate(State& state, double kick, bool sorted, FailureSlot& failure, long long step) {
     impulse_scale = kick * dt / state.momentum_quantum;
-    if (!sorted) state.sort_by_cell();
+    constexpr bool splittable = Slabs<Dim, Number>::supported;
+    const bool split = splittable && state.ownership.split;
+    if (!sorted) {
+      if constexpr (splittable) {
+        if (split) slabs.exchange(state, impulse_, failure, step);
+      }
+      state.sort_by_cell();
+      if constexpr (splittable) {
+        if (split) slabs.locate(state);
+      }
+    }
     density(state);
+    if constexpr (splittable) {
+      if (split) {
+        slabs.sum_into_owners(state, state.density_count.data(), failure, "lattice overflow in the density count");
+        failure.raise_if_failed(step);
+        slabs.copy_to_ghosts(state.density_count.data());
+      }
+    }
     pressure(state, failure, step);
     impulses(state, failure, step);
+    if constexpr (splittable) {
+      if (split) {
+        const auto& grid = state.grid;
+        split_load = {true, static_cast<std::int64_t>(grid.start[grid.rank_end_cell] - grid.start[grid.rank_first_cell]),
+                      grid.rank_pair_candidates()};
+        slabs.drop_ghosts(state, impulse_);
+      }
+    }
     state.impulses_valid = true;
   }
 
@@ -112,23 +149,29 @@ public:
       }
       for_each_pair(state.particles, state.grid, state.geometry, term);
     });
-    ranks::sum(state.density_count.data(), count);
+    // A split state sums its ghosts' shares into their owners instead (evaluate).
+    if (!state.ownership.split) ranks::sum(state.density_count.data(), count);
   }
 
   // The impulse on fluid slot a along `axis` from the last evaluation.
   const Number& impulse_on(std::size_t a, int axis) const { return impulse_[axis][a]; }
+  // Where the impulses are, for the split and the gather of the state,
+  // which move them with their particles.
+  std::array<Number*, Dim>& impulse_arrays() { return impulse_; }
 
 private:
   double* pressure_factor_ = nullptr;  // P / rho^2, in the state's pressure storage
   std::array<Number*, Dim> impulse_{}; // in the state's impulse storage
 
-  // P / rho^2 per particle. With several ranks each computes its share of
-  // the slots and the shares are copied to all: a particle's factor is
-  // the same double whichever rank computes it.
+  // P / rho^2 per particle. With several ranks holding the whole state
+  // each computes its share of the slots and the shares are copied to all:
+  // a particle's factor is the same double whichever rank computes it. A
+  // split state computes its own particles' and its ghosts'.
   void pressure(State& state, FailureSlot& failure, long long step) {
     const std::size_t count = state.size();
+    const bool split = state.ownership.split;
     pressure_factor_ = begin_lifetimes<double>(state.pressure_storage.get(), count);
-    const ranks::Share share = ranks::share_of(count);
+    const ranks::Share share = split ? ranks::Share{0, count} : ranks::share_of(count);
 #pragma omp parallel for schedule(static)
     for (std::size_t a = share.first; a < share.end; ++a) {
       const double rho = state.density_of(a);
@@ -138,9 +181,9 @@ private:
         failure.record(state.particles.id[a], "non-finite pressure (density not positive?)");
       }
     }
-    if (ranks::distributed()) ranks::agree_on_failure(failure);
+    if (ranks::distributed() && !split) ranks::agree_on_failure(failure);
     failure.raise_if_failed(step);
-    ranks::share_values(pressure_factor_, count);
+    if (!split) ranks::share_values(pressure_factor_, count);
   }
 
   void impulses(State& state, FailureSlot& failure, long long step) {
@@ -156,11 +199,22 @@ private:
                                                 impulse_, failure};
       for_each_pair(particles, state.grid, state.geometry, term);
     });
-    if (ranks::distributed()) sum_over_ranks(state, failure, step);
+    std::size_t first_own = 0, end_own = count;
+    if (state.ownership.split) {
+      if constexpr (Slabs<Dim, Number>::supported) {
+        for (int axis = 0; axis < Dim; ++axis) {
+          slabs.sum_into_owners(state, impulse_[axis], failure, "lattice overflow in the impulse");
+        }
+        first_own = slabs.owned_first();
+        end_own = slabs.owned_end();
+      }
+    } else if (ranks::distributed()) {
+      sum_over_ranks(state, failure, step);
+    }
     // Gravity: a constant impulse per particle, m g dt/2 rounded once (with
     // the well-balancing lift, a function of this particle's z and rho).
 #pragma omp parallel for schedule(static)
-    for (std::size_t a = 0; a < count; ++a) {
+    for (std::size_t a = first_own; a < end_own; ++a) {
       if (particles.kind[a] != Kind::fluid) continue;
       for (int axis = 0; axis < Dim; ++axis) {
         double acceleration = gravity[axis];

@@ -52,6 +52,13 @@ struct LatticeState {
   std::unique_ptr<std::byte[]> impulse_storage;  // Dim numbers a particle
   bool impulses_valid = false;
 
+  // The layers along the last axis this rank owns while the state is split
+  // between the ranks (slabs.hpp); the pair loop visits their cells only.
+  struct Ownership {
+    bool split = false;
+    std::int64_t first_layer = 0, end_layer = 0;
+  } ownership;
+
   std::size_t size() const { return particles.size(); }
 
   void allocate_buffers() {
@@ -126,7 +133,8 @@ struct LatticeState {
     }
     particles.permute(order, impulse_storage.get());
     if (continuity) ParticleSet<Dim, Number>::reorder(density_count, order, impulse_storage.get());
-    grid.plan_slabs(omp_get_max_threads(), ranks::rank(), ranks::count());
+    if (ownership.split) grid.plan_layers(omp_get_max_threads(), ownership.first_layer, ownership.end_layer);
+    else grid.plan_slabs(omp_get_max_threads(), ranks::rank(), ranks::count());
   }
 
   // The slot of every id, written into the pressure factors' storage: valid

@@ -9,6 +9,7 @@
 // mpirun) there is one rank and every call here is a no-op.
 #pragma once
 
+#include "revsph/exact_sum.hpp"
 #include "revsph/failure.hpp"
 #include "revsph/lattice.hpp"
 
@@ -46,6 +47,10 @@ constexpr Integer overflowed() {
   return static_cast<Integer>(static_cast<std::make_unsigned_t<Integer>>(1) << (8 * sizeof(Integer) - 1));
 }
 
+// An order-independent sum of doubles over the ranks (exact_sum.hpp): every
+// rank ends with the total of all partial sums, the same bits for any split.
+void sum(ExactSum& partial);
+
 // Whether any rank says yes.
 bool any(bool value);
 // The largest value of a double over the ranks (diagnostics).
@@ -69,6 +74,18 @@ void share_values(double* values, std::size_t count);
 // The failure every rank reports: the smallest particle id any rank
 // recorded, with the cause of the lowest rank that recorded it.
 void agree_on_failure(FailureSlot& failure);
+
+// Sends `bytes` bytes to rank `to` and receives what rank `from` sends
+// into `received` (resized; its capacity is kept), at once, so two ranks
+// may each send to the other. A partner of -1 means none: nothing is sent
+// (received) and `received` comes back empty.
+void send_receive(int to, const void* data, std::size_t bytes, int from, std::vector<std::byte>& received);
+
+// Whether each rank holds its own particles only (slabs.hpp), so that a
+// failure one rank records must be agreed before any rank raises it
+// (FailureSlot::raise_if_failed asks). Set by the stepper.
+void set_state_split(bool split);
+bool state_split();
 
 // Seconds this rank spent in the calls above (communication and waiting).
 double communication_seconds();

@@ -36,52 +36,85 @@ class Simulation final : public Engine {
 
 public:
   Simulation(const Scene& scene, const LatticeChoice& lattice, EngineStart start = EngineStart::fresh);
+  // The failure checks stop being collective with the last split state.
+  ~Simulation() override {
+    if (split()) ranks::set_state_split(false);
+  }
 
   void advance(long long steps, const ProgressCallback& progress) override;
   void flip_momenta() override;
   std::uint64_t state_hash() override {
-    ensure_forces();
+    gather();
     const std::uint64_t phase_space = phase_space_hash();
     const LiveParts<Dim, Number> parts{state_,        state_.slots_by_id(), info_.lattice.width,
                                        info_.lattice.quanta, signed_steps_, direction_,
                                        atmosphere_.walls.calibration()};
     return state_hash_of_parts(parts, phase_space, dt_, scene_.canonical_text);
   }
-  std::uint64_t phase_space_hash() override { return phase_space_hash_of(live_view()); }
+  std::uint64_t phase_space_hash() override {
+    gather();
+    return phase_space_hash_of(live_view());
+  }
   LatticeArrays lattice_arrays() override;
   void perturb_position(std::size_t id, int axis, long long units) override;
-  std::vector<std::string> total_momentum() const override { return total_momentum_of(state_); }
+  // On a split state the reads below combine the ranks' shares (collective).
+  std::vector<std::string> total_momentum() const override { return total_momentum_of(state_, split()); }
   EnergyReport energy() override {
     ensure_forces();
-    return energy_of(state_, forces_);
+    return energy_of(state_, forces_, split());
   }
-  double max_speed() const override { return max_speed_of(state_, atmosphere_.current_flow()); }
-  double max_speed_seen() const override { return max_speed_seen_; }
-  DissipationReport dissipation() const override { return atmosphere_.reversible_damping.report(); }
+  double max_speed() const override {
+    const double local = max_speed_of(state_, atmosphere_.current_flow());
+    return split() ? ranks::largest(local) : local;
+  }
+  double max_speed_seen() const override { return split() ? ranks::largest(max_speed_seen_) : max_speed_seen_; }
+  DissipationReport dissipation() const override {
+    DissipationReport report = atmosphere_.reversible_damping.report();
+    if (split() && report.buffered) report = dissipation_over_ranks(report);
+    return report;
+  }
   double wave_mode_amplitude() const override {
-    return scene_.wave_mode.enabled ? wave_mode_amplitude_of(state_, scene_) : std::nan("");
+    return scene_.wave_mode.enabled ? wave_mode_amplitude_of(state_, scene_, split()) : std::nan("");
   }
   double energy_change_max() const override { return energy_watch_.largest; }
   RankLoad rank_load() const override {
+    if (forces_.split_load.known) {
+      return {forces_.split_load.particles, forces_.split_load.pair_candidates, forces_.slabs.migrated(),
+              forces_.slabs.migrated_across_seam()};
+    }
     const auto& grid = state_.grid;
     return {static_cast<std::int64_t>(grid.start[grid.rank_end_cell] - grid.start[grid.rank_first_cell]),
             grid.rank_pair_candidates()};
   }
   void check_energy() override;
-  std::pair<Vector3, Vector3> fluid_bounds() const override { return fluid_bounds_of(state_); }
-  void save_reference() override { reference_.save(live_view()); }
-  CompareReport compare_to_reference() override { return compare_to(live_view(), reference_); }
+  std::pair<Vector3, Vector3> fluid_bounds() const override { return fluid_bounds_of(state_, split()); }
+  void save_reference() override {
+    gather();
+    reference_.save(live_view());
+  }
+  CompareReport compare_to_reference() override {
+    gather();
+    return compare_to(live_view(), reference_);
+  }
   const EngineInfo& info() const override { return info_; }
   long long steps_done() const override { return steps_; }
   double time() const override { return static_cast<double>(signed_steps_) * dt_; }
   int direction() const override { return direction_; }
   StateRecord export_state() override;
   void import_state(const StateRecord& record) override;
+  void gather() override;
   void request_stop() override { stop_ = 1; }
   void clear_stop() override { stop_ = 0; }
   bool stop_requested() const override { return stop_ != 0; }
 
 private:
+  bool split() const { return state_.ownership.split; }
+  // Whole to split (slabs.hpp), before the steps of advance(), when the
+  // run can be split (split_capable_).
+  void split_state();
+  // Whether this run splits its state between the ranks (info_.rank_layout says why not).
+  void choose_rank_layout();
+  DissipationReport dissipation_over_ranks(const DissipationReport& local) const;
   // The state and its dissipation buffers in id order, for the hash and the comparison.
   LatticeView<Dim, Number> live_view() {
     return view_of(state_, atmosphere_.reversible_damping.buffers_x(), atmosphere_.reversible_damping.buffers_z());
@@ -172,6 +205,7 @@ private:
   EnergyWatch energy_watch_;
   double energy_floor_ = 0; // J, smallest scale the energy change is measured against
   bool relaxing_ = false;   // in the damped steps before t = 0: the particle-scale damping is off
+  bool split_capable_ = false; // several ranks, and every term of the scene works on a split state
 };
 
 // ---------------------------------------------------------------------------
@@ -391,6 +425,7 @@ void Simulation<Dim, Number>::step() {
 
 template <int Dim, class Number>
 void Simulation<Dim, Number>::advance(long long steps, const ProgressCallback& progress) {
+  if (split_capable_ && !split() && steps > 0) split_state();
   ensure_forces();
   const long long report_every = std::max(1LL, steps / 100);
   for (long long done = 0; done < steps; ++done) {
@@ -411,12 +446,16 @@ void Simulation<Dim, Number>::advance(long long steps, const ProgressCallback& p
 template <int Dim, class Number>
 void Simulation<Dim, Number>::negate_momenta() {
   auto& particles = state_.particles;
+  // Checked for every particle first: a failing flip changes nothing.
   for (int axis = 0; axis < Dim; ++axis) {
     for (std::size_t a = 0; a < state_.size(); ++a) {
-      if (!Traits::negate(particles.momentum[axis][a], particles.momentum[axis][a])) {
-        throw RunFailure("lattice overflow negating the momentum", steps_, particles.id[a]);
-      }
+      Number negated{};
+      if (!Traits::negate(particles.momentum[axis][a], negated)) failure_.record(particles.id[a], "lattice overflow negating the momentum");
     }
+  }
+  failure_.raise_if_failed(steps_);
+  for (int axis = 0; axis < Dim; ++axis) {
+    for (std::size_t a = 0; a < state_.size(); ++a) Traits::negate(particles.momentum[axis][a], particles.momentum[axis][a]);
   }
   // K(q) does not depend on p: the cached impulses stay valid.
 }
@@ -439,7 +478,7 @@ void Simulation<Dim, Number>::check_energy() {
     return;
   }
   const long long step = steps_;
-  const std::int64_t particle = most_energetic_particle(state_);
+  const std::int64_t particle = most_energetic_particle(state_, split());
   rewind(steps_ - energy_watch_.last_good);
   throw RunFailure(energy_watch_.cause(relative), step, particle);
 }

@@ -91,6 +91,58 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
   energy_watch_.every = scene.energy_check_every;
   energy_watch_.dissipative = scene.viscosity > 0 || scene.particle_scale_damping > 0;
   energy_watch_.start(energy(), energy_floor_, steps_);
+  choose_rank_layout();
+}
+
+template <int Dim, class Number>
+void Simulation<Dim, Number>::choose_rank_layout() {
+  if (!ranks::distributed()) return;
+  // The terms that read their neighbours' momenta in a fixed order, and the
+  // continuity density, run on the whole state on every rank.
+  std::string whole_because;
+  if (!Slabs<Dim, Number>::supported) whole_because = "this lattice width runs on one rank only";
+  else if (viscosity_.enabled()) whole_because = "the pair viscosity goes through its pairs in one order";
+  else if (particle_scale_damping_.enabled()) whole_because = "the particle-scale damping sweeps its cells in one order";
+  else if (state_.continuity) whole_because = "the continuity density reads the neighbours' momenta";
+  else if (!Slabs<Dim, Number>::fits(state_, ranks::count())) {
+    whole_because = "fewer cell layers along the last axis (" + std::to_string(state_.grid.count[Dim - 1]) + ") than ranks";
+  }
+  split_capable_ = whole_because.empty();
+  info_.rank_layout = split_capable_ ? "slabs" : "replicated: " + whole_because;
+  auto& damping = atmosphere_.reversible_damping;
+  forces_.slabs.carry_buffers(&damping.buffers_x(), &damping.buffers_z());
+}
+
+template <int Dim, class Number>
+void Simulation<Dim, Number>::split_state() {
+  if constexpr (Slabs<Dim, Number>::supported) {
+    forces_.split_load.known = false;
+    forces_.slabs.split_state(state_, forces_.impulse_arrays(), atmosphere_.reversible_damping.damped_steps());
+  }
+}
+
+template <int Dim, class Number>
+void Simulation<Dim, Number>::gather() {
+  if constexpr (Slabs<Dim, Number>::supported) {
+    if (split()) {
+      const std::size_t total = static_cast<std::size_t>(info_.fluid_particles + info_.wall_particles);
+      forces_.impulse_arrays() = forces_.slabs.gather_state(state_, forces_.impulse_arrays(),
+                                                            atmosphere_.reversible_damping.damped_steps(), total);
+      max_speed_seen_ = ranks::largest(max_speed_seen_);
+    }
+  }
+  ensure_forces();
+}
+
+template <int Dim, class Number>
+DissipationReport Simulation<Dim, Number>::dissipation_over_ranks(const DissipationReport& local) const {
+  DissipationReport report = local;
+  std::int64_t sums[2] = {static_cast<std::int64_t>(local.buffer_bits_total), local.damped_particle_steps};
+  ranks::sum(sums, 2);
+  report.buffer_bits_total = static_cast<std::uint64_t>(sums[0]);
+  report.damped_particle_steps = sums[1];
+  report.buffer_bits_max_particle = static_cast<std::uint64_t>(ranks::largest(static_cast<double>(local.buffer_bits_max_particle)));
+  return report;
 }
 
 template <int Dim, class Number>
@@ -148,7 +200,7 @@ void Simulation<Dim, Number>::relax(long long steps, double damping) {
 
 template <int Dim, class Number>
 StateRecord Simulation<Dim, Number>::export_state() {
-  ensure_forces();
+  gather();
   StateRecord record;
   record.width = info_.lattice.width;
   record.quanta = info_.lattice.quanta;
@@ -165,6 +217,7 @@ StateRecord Simulation<Dim, Number>::export_state() {
 
 template <int Dim, class Number>
 void Simulation<Dim, Number>::import_state(const StateRecord& record) {
+  gather();
   import_particles(state_, info_.lattice, record);
   import_calibration(record);
   atmosphere_.reversible_damping.import_buffers(record);
@@ -183,6 +236,7 @@ void Simulation<Dim, Number>::import_state(const StateRecord& record) {
 template <int Dim, class Number>
 LatticeArrays Simulation<Dim, Number>::lattice_arrays() {
   using Traits = NumberTraits<Number>;
+  gather();
   LatticeArrays arrays;
   auto& particles = state_.particles;
   arrays.width = info_.lattice.width;
@@ -205,6 +259,7 @@ template <int Dim, class Number>
 void Simulation<Dim, Number>::perturb_position(std::size_t id, int axis, long long units) {
   using Traits = NumberTraits<Number>;
   if (axis < 0 || axis >= Dim) throw InputError("perturb: axis " + std::to_string(axis) + " of a " + std::to_string(Dim) + "D scene");
+  gather();
   const auto slot_of = state_.slots_by_id();
   if (id >= slot_of.size()) throw InputError("perturb: no particle " + std::to_string(id) + " (" + std::to_string(slot_of.size()) + " particles)");
   Number& q = state_.particles.position[axis][slot_of[id]];

@@ -40,6 +40,7 @@ void describe(const RunContext& context) {
               info.lattice.quanta.position_exponent, info.lattice.quanta.momentum_exponent, info.dt);
   if (context.restarted) std::printf("continuing from step %lld, t = %.6g s\n", context.engine->steps_done(), context.engine->time());
   for (const auto& note : info.setup_steps) std::printf("setup before t = 0: %s\n", note.c_str());
+  if (!info.rank_layout.empty()) std::printf("ranks share the state as %s\n", info.rank_layout.c_str());
 }
 
 // Positions at the snapshot points of a forward leg, to measure the
@@ -85,6 +86,8 @@ bool drive(RunContext& context, long long steps, const std::string& label, long 
     if (engine.stop_requested()) break;
     long long error = -1;
     const bool at_snapshot = done % snapshot_every == 0 || done == steps;
+    // Rank 0 alone reads the state below: every rank gathers it first.
+    if (at_snapshot && output.writes_anywhere) engine.gather();
     if (at_snapshot && output.enabled()) {
       if (done < steps) output.snapshot(engine);
       if (reversal && reversal->enabled) {
@@ -359,6 +362,7 @@ int command_roundtrip(const CommonOptions& common, const RunOptions& options) {
     ReversalCheck reversal;
     reversal.enabled = engine.info().fluid_particles + engine.info().wall_particles <= 200000;
     if (!context.restarted) context.output->snapshot(engine);
+    if (context.output->writes_anywhere) engine.gather();
     if (context.output->enabled() && reversal.enabled) {
       const StateRecord start = engine.export_state();
       reversal.positions[start.signed_steps] =

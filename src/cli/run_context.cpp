@@ -78,6 +78,7 @@ RunContext open_run_context(const CommonOptions& common, bool with_output) {
     throw;
   }
   if (ranks::any(false)) throw InputError("rank 0 could not open the output folder");
+  context.output->writes_anywhere = ranks::any(context.output->enabled());
   return context;
 }
 

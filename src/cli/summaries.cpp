@@ -24,7 +24,14 @@ namespace {
 void add_rank_json(JsonObject& json, const Engine& engine, const std::vector<std::int64_t>& candidates) {
   const std::vector<std::int64_t> particles = ranks::gather_all(engine.rank_load().particles);
   const double communication = ranks::largest(ranks::communication_seconds());
-  json.add("rank_particles_min", static_cast<long long>(*std::min_element(particles.begin(), particles.end())))
+  const double memory = ranks::largest(static_cast<double>(peak_rss_bytes()));
+  std::int64_t migrations[2] = {engine.rank_load().migrated, engine.rank_load().migrated_across_seam};
+  ranks::sum(migrations, 2);
+  json.add("rank_layout", engine.info().rank_layout)
+      .add("peak_rss_bytes_max", static_cast<long long>(memory))
+      .add("rank_migrations", static_cast<long long>(migrations[0]))
+      .add("rank_migrations_across_seam", static_cast<long long>(migrations[1]))
+      .add("rank_particles_min", static_cast<long long>(*std::min_element(particles.begin(), particles.end())))
       .add("rank_particles_max", static_cast<long long>(*std::max_element(particles.begin(), particles.end())))
       .add("rank_pair_candidates_min", static_cast<long long>(*std::min_element(candidates.begin(), candidates.end())))
       .add("rank_pair_candidates_max", static_cast<long long>(*std::max_element(candidates.begin(), candidates.end())))

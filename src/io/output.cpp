@@ -46,6 +46,7 @@ std::string timeseries_path(const std::string& directory, const Scene& scene) {
 
 RunOutput::RunOutput(const Scene& scene, std::string directory, const Snapshot* restart)
     : scene_(scene), directory_(std::move(directory)) {
+  writes_anywhere = enabled();
   run_id_ = restart && !restart->metadata.run_id.empty() ? restart->metadata.run_id : new_run_id(scene_);
   if (!enabled()) return;
   std::error_code error;
@@ -106,6 +107,8 @@ SnapshotMetadata RunOutput::metadata(Engine& engine, const StateRecord& state) c
 }
 
 std::string RunOutput::snapshot(Engine& engine, const std::string& tag) {
+  if (!writes_anywhere) return "";
+  engine.gather(); // collective: every rank calls snapshot, rank 0 writes
   if (!enabled()) return "";
   char name[64];
   std::snprintf(name, sizeof name, "_%09lld", engine.steps_done());
@@ -121,21 +124,23 @@ std::string RunOutput::snapshot(Engine& engine, const std::string& tag) {
 }
 
 void RunOutput::sample(Engine& engine, long long reversal_error) {
-  if (!enabled()) return;
+  // Read on every rank (on a split state the reads are collective), kept by rank 0.
+  if (!writes_anywhere) return;
   const EnergyReport energy = engine.energy();
+  const double max_speed = engine.max_speed();
+  const auto momentum = engine.total_momentum();
+  const double mode = engine.wave_mode_amplitude();
+  if (!enabled()) return;
   std::ostringstream row;
   row.precision(17);
   row << engine.steps_done() << "," << engine.time() << "," << engine.direction() << "," << energy.kinetic << ","
       << energy.internal << "," << energy.gravitational << "," << energy.wall << "," << energy.background << ","
-      << energy.total() << ","
-      << engine.max_speed();
-  const auto momentum = engine.total_momentum();
+      << energy.total() << "," << max_speed;
   for (int axis = 0; axis < 3; ++axis) row << "," << (axis < static_cast<int>(momentum.size()) ? momentum[axis] : "");
   row << ",";
   if (reversal_error >= 0) row << reversal_error;
   row << ",";
   // The wave-mode probe: NaN (an empty cell) when the scene has no mode.
-  const double mode = engine.wave_mode_amplitude();
   if (!std::isnan(mode)) row << mode;
   rows_.push_back(row.str());
 }

@@ -185,6 +185,8 @@ private:
       done_[a] = 1;
       ++damped;
     }
+    // On a split state a failure on any rank takes the whole call back on every rank.
+    if (ranks::state_split()) ranks::agree_on_failure(failure);
     if (failure.failed) {
 #pragma omp parallel for schedule(static)
       for (std::size_t a = 0; a < count; ++a) {

@@ -41,18 +41,25 @@ std::string excite_wave_mode(LatticeState<Dim, Number>& state, const Scene& scen
 
 // Least-squares projection of w on the mode's shape, mass-weighted, m/s: W
 // when the velocity is exactly the mode at its initial phase.
+// Order-independent sums (exact_sum.hpp); `over_ranks`: over the shares
+// of all ranks.
 template <int Dim, class Number>
-double wave_mode_amplitude_of(const LatticeState<Dim, Number>& state, const Scene& scene) {
+double wave_mode_amplitude_of(const LatticeState<Dim, Number>& state, const Scene& scene, bool over_ranks = false) {
   using Traits = NumberTraits<Number>;
   const WaveModeShape shape(scene.wave_mode, scene.size[Dim - 1], scene.scale_height());
-  double projection = 0, norm = 0;
+  ExactSum projection_sum, norm_sum;
   const auto& particles = state.particles;
   for (std::size_t a = 0; a < state.size(); ++a) {
     if (particles.kind[a] != Kind::fluid) continue;
     const double phi = shape.shape(state.real_coordinate(a, 0), state.real_coordinate(a, Dim - 1));
-    projection += Traits::to_double(particles.momentum[Dim - 1][a]) * state.momentum_quantum * phi;
-    norm += particles.mass[a] * phi * phi;
+    projection_sum.add(Traits::to_double(particles.momentum[Dim - 1][a]) * state.momentum_quantum * phi);
+    norm_sum.add(particles.mass[a] * phi * phi);
   }
+  if (over_ranks) {
+    ranks::sum(projection_sum);
+    ranks::sum(norm_sum);
+  }
+  const double projection = projection_sum.value(), norm = norm_sum.value();
   return norm > 0 ? projection / norm : 0.0;
 }
 

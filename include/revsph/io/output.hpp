@@ -37,6 +37,9 @@ public:
   RunOutput(const Scene& scene, std::string directory, const Snapshot* restart = nullptr);
 
   bool enabled() const { return !directory_.empty(); }
+  // Whether rank 0 writes: the same answer on every rank once the run's
+  // context has asked them all (run_context.cpp); enabled() until then.
+  bool writes_anywhere = false;
   const std::string& directory() const { return directory_; }
 
   // Writes a snapshot of the engine's current state, adds it to the series

@@ -1,0 +1,451 @@
+// The state split between the MPI ranks: each rank owns the particles in
+// its slab of whole cell layers along the last axis and holds only those,
+// plus, during a force evaluation, copies (ghosts) of the layer just above
+// its slab. Ownership is an exact integer test: the layer of a particle is
+// floor(q K / extent) of its lattice coordinate (cells.hpp).
+//
+// A force evaluation on a split state:
+//   exchange   particles that the drift took out of the slab go to the
+//              neighbouring owner with every per-particle value (their
+//              dissipation buffers included); then each rank sends a copy
+//              of its lowest layer to the rank below, its ghost layer;
+//   sort       by cell, ghosts included (one contiguous run of slots: the
+//              layer above the slab, or layer 0 across a periodic seam);
+//   pairs      each rank visits the pairs of its own cells, as the ranks of
+//              a replicated state do, so every pair is visited once, by the
+//              owner of its lower cell; the shares that land on ghosts are
+//              sent back and added, in integers, to their owners' (the
+//              density counts, then the impulses), and the owners' full
+//              density counts are copied to the ghosts in between;
+//   drop       the ghosts are removed before the kick.
+// Both ends of a halo message see the same particles in the same order:
+// the sender packs its lowest layer in slot order, the receiver appends
+// them in that order, and both sort stably by the same cells. Integer sums
+// do not depend on the order or the split, so the state has the same bits
+// for any rank count.
+#pragma once
+
+#include "revsph/failure.hpp"
+#include "revsph/information_buffer.hpp"
+#include "revsph/lattice_state.hpp"
+#include "revsph/ranks.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <stdexcept>
+#include <type_traits>
+#include <vector>
+
+namespace revsph {
+
+namespace slab_detail {
+
+struct Writer {
+  std::vector<std::byte>& out;
+  template <class T>
+  void put(const T& value) {
+    const std::size_t at = out.size();
+    out.resize(at + sizeof(T));
+    std::memcpy(out.data() + at, &value, sizeof(T));
+  }
+  void put_buffer(const InformationBuffer& buffer) {
+    const std::vector<std::uint8_t> bytes = buffer.to_bytes();
+    put(static_cast<std::uint32_t>(bytes.size()));
+    const std::size_t at = out.size();
+    out.resize(at + bytes.size());
+    if (!bytes.empty()) std::memcpy(out.data() + at, bytes.data(), bytes.size());
+  }
+};
+
+struct Reader {
+  const std::byte* at;
+  const std::byte* end;
+  template <class T>
+  T get() {
+    if (static_cast<std::size_t>(end - at) < sizeof(T)) throw std::logic_error("rank exchange: a message ends early");
+    T value;
+    std::memcpy(&value, at, sizeof(T));
+    at += sizeof(T);
+    return value;
+  }
+  InformationBuffer get_buffer() {
+    const auto length = get<std::uint32_t>();
+    if (static_cast<std::size_t>(end - at) < length) throw std::logic_error("rank exchange: a message ends early");
+    const auto* first = reinterpret_cast<const std::uint8_t*>(at);
+    at += length;
+    return InformationBuffer::from_bytes({first, length});
+  }
+  bool done() const { return at == end; }
+};
+
+} // namespace slab_detail
+
+template <int Dim, class Number>
+class Slabs {
+  using State = LatticeState<Dim, Number>;
+  using Traits = NumberTraits<Number>;
+
+public:
+  using Impulses = std::array<Number*, Dim>;
+  // The widths whose sums over the ranks are exact (the others run on one rank).
+  static constexpr bool supported = std::is_same_v<Number, std::int64_t> || std::is_same_v<Number, int128>;
+
+  // The dissipation buffers by id that travel with their particles (none:
+  // empty vectors or null).
+  void carry_buffers(std::vector<InformationBuffer>* x, std::vector<InformationBuffer>* z) {
+    buffer_x_ = x;
+    buffer_z_ = z;
+  }
+
+  // Whether the state can be split over `ranks` ranks: at least one layer a rank.
+  static bool fits(const State& state, int ranks) { return state.grid.count[Dim - 1] >= ranks; }
+
+  // Whole (every rank holds every particle, the same bits) to split: each
+  // rank keeps the particles of its layers, in slot order, with their
+  // impulses when those are valid. The layers are balanced by particle
+  // count at the first split and then kept for the run.
+  void split_state(State& state, Impulses impulses, long long& damped_steps) {
+    const int rank = ranks::rank(), count = ranks::count();
+    const std::int64_t layers = state.grid.count[Dim - 1];
+    if (bounds_.empty()) {
+      std::vector<std::int64_t> before(static_cast<std::size_t>(layers) + 1, 0);
+      for (std::size_t a = 0; a < state.size(); ++a) before[static_cast<std::size_t>(layer_of(state, a)) + 1]++;
+      for (std::int64_t layer = 0; layer < layers; ++layer) before[layer + 1] += before[layer];
+      CellGrid<Dim>::balanced_layers(0, layers, count, [&](std::int64_t layer) { return before[layer]; }, bounds_);
+    }
+    first_layer_ = bounds_[rank];
+    end_layer_ = bounds_[rank + 1];
+    const bool periodic = state.geometry.periodic[Dim - 1];
+    below_ = first_layer_ > 0 ? rank - 1 : (periodic ? count - 1 : -1);
+    above_ = end_layer_ < layers ? rank + 1 : (periodic ? 0 : -1);
+    keep_.resize(state.size());
+    for (std::size_t a = 0; a < state.size(); ++a) {
+      const std::int64_t layer = layer_of(state, a);
+      keep_[a] = layer >= first_layer_ && layer < end_layer_;
+      if (!keep_[a]) clear_buffers(state.particles.id[a]);
+    }
+    compact(state, state.impulses_valid ? &impulses : nullptr);
+    if (!ranks::root()) damped_steps = 0;
+    state.ownership = {true, first_layer_, end_layer_};
+    ghost_first_ = ghost_end_ = 0;
+    ranks::set_state_split(true);
+  }
+
+  // Split to whole: every rank gets every particle, in id order, with its
+  // impulses when they are valid (returned, laid out for the whole state),
+  // its buffers and the sum of the ranks' damped particle-steps.
+  Impulses gather_state(State& state, Impulses impulses, long long& damped_steps, std::size_t total) {
+    drop_ghosts(state, impulses);
+    const bool with_impulses = state.impulses_valid;
+    out_.clear();
+    slab_detail::Writer writer{out_};
+    for (std::size_t a = 0; a < state.size(); ++a) {
+      pack_whole(writer, state, a);
+      if (with_impulses) {
+        for (int axis = 0; axis < Dim; ++axis) writer.put(impulses[axis][a]);
+      }
+    }
+    ranks::gather_all_bytes(out_.data(), out_.size(), received_);
+    resize(state, total);
+    Impulses whole{};
+    Number* base = reinterpret_cast<Number*>(state.impulse_storage.get());
+    for (int axis = 0; axis < Dim; ++axis) whole[axis] = base + axis * total;
+    slab_detail::Reader reader{received_.data(), received_.data() + received_.size()};
+    std::size_t placed = 0;
+    while (!reader.done()) {
+      const std::size_t slot = unpack_whole(reader, state, [&](std::uint32_t id) { return static_cast<std::size_t>(id); });
+      if (with_impulses) {
+        for (int axis = 0; axis < Dim; ++axis) whole[axis][slot] = reader.get<Number>();
+      }
+      ++placed;
+    }
+    if (placed != total) throw std::logic_error("rank exchange: the ranks' particles do not make the whole state");
+    const std::vector<std::int64_t> damped = ranks::gather_all(damped_steps);
+    damped_steps = 0;
+    for (std::int64_t part : damped) damped_steps += part;
+    state.ownership.split = false;
+    ranks::set_state_split(false);
+    return whole;
+  }
+
+  // Before the sort of a force evaluation on a split state: the particles
+  // that left the slab go to their owner, then the ghost layer comes from
+  // the rank above. A particle that crossed more than a neighbour's slab in
+  // one drift stops the run (with every particle where the drift put it).
+  void exchange(State& state, Impulses& impulses, FailureSlot& failure, long long step) {
+    drop_ghosts(state, impulses);
+    const std::size_t count = state.size();
+    destination_.resize(count);
+    for (std::size_t a = 0; a < count; ++a) {
+      const std::int64_t layer = layer_of(state, a);
+      std::uint8_t where = stay;
+      if (layer < first_layer_ || layer >= end_layer_) {
+        const int owner = owner_of(layer);
+        if (owner == above_) where = up;
+        else if (owner == below_) where = down;
+        else failure.record(state.particles.id[a], "particle crossed a rank's whole slab in one step");
+      }
+      destination_[a] = where;
+    }
+    failure.raise_if_failed(step); // agreed: every rank stops before anything moves
+    up_.clear();
+    down_.clear();
+    slab_detail::Writer to_above{up_}, to_below{down_};
+    keep_.resize(count);
+    for (std::size_t a = 0; a < count; ++a) {
+      keep_[a] = destination_[a] == stay;
+      if (destination_[a] == up) pack_whole(to_above, state, a);
+      else if (destination_[a] == down) pack_whole(to_below, state, a);
+      if (!keep_[a]) {
+        clear_buffers(state.particles.id[a]);
+        ++migrated_;
+        // Out of the last rank's top layer into layer 0, or the other way.
+        const std::int64_t layer = layer_of(state, a);
+        if ((layer == 0 && end_layer_ == state.grid.count[Dim - 1]) || (first_layer_ == 0 && layer == state.grid.count[Dim - 1] - 1)) {
+          ++migrated_across_seam_;
+        }
+      }
+    }
+    compact(state, nullptr);
+    ranks::send_receive(above_, up_.data(), up_.size(), below_, received_);
+    append_whole(state);
+    ranks::send_receive(below_, down_.data(), down_.size(), above_, received_);
+    append_whole(state);
+    // The ghost layer: this rank's lowest layer, in slot order, to the rank below.
+    out_.clear();
+    slab_detail::Writer ghosts{out_};
+    sent_ = 0;
+    if (below_ >= 0) {
+      for (std::size_t a = 0; a < state.size(); ++a) {
+        if (layer_of(state, a) != first_layer_) continue;
+        pack_ghost(ghosts, state, a);
+        ++sent_;
+      }
+    }
+    ranks::send_receive(below_, out_.data(), out_.size(), above_, received_);
+    ghost_first_ = state.size();
+    slab_detail::Reader reader{received_.data(), received_.data() + received_.size()};
+    while (!reader.done()) unpack_ghost(reader, state);
+    ghost_end_ = state.size();
+  }
+
+  // After the sort: where the ghosts and this rank's lowest layer stand.
+  void locate(const State& state) {
+    const auto& grid = state.grid;
+    const std::int64_t per_layer = grid.cells_per_layer();
+    const std::size_t ghosts = ghost_end_ - ghost_first_;
+    ghost_first_ = ghost_end_ = 0;
+    if (above_ >= 0 && ghosts > 0) {
+      const std::int64_t layer = end_layer_ % grid.count[Dim - 1];
+      ghost_first_ = grid.start[layer * per_layer];
+      ghost_end_ = grid.start[(layer + 1) * per_layer];
+    }
+    lowest_first_ = grid.start[first_layer_ * per_layer];
+    lowest_end_ = below_ >= 0 ? grid.start[(first_layer_ + 1) * per_layer] : lowest_first_;
+    // The ghosts are one run of slots at the end, or at the front (layer 0,
+    // across a periodic seam).
+    if (ghost_end_ - ghost_first_ != ghosts || lowest_end_ - lowest_first_ != sent_ ||
+        (ghosts > 0 && ghost_first_ != 0 && ghost_end_ != state.size())) {
+      throw std::logic_error("rank exchange: the ghost layer is not where the sort should have put it");
+    }
+    owned_first_ = ghosts > 0 && ghost_first_ == 0 ? ghost_end_ : 0;
+    owned_end_ = ghosts > 0 && ghost_first_ != 0 ? ghost_first_ : state.size();
+  }
+
+  // The shares the pairs added to ghosts, added to their owners' values
+  // (a sum that leaves the type's range is recorded as a failure of
+  // `cause` at that particle); then the ghosts hold junk until copied.
+  template <class Integer>
+  void sum_into_owners(const State& state, Integer* values, FailureSlot& failure, const char* cause) {
+    ranks::send_receive(above_, values + ghost_first_, (ghost_end_ - ghost_first_) * sizeof(Integer), below_, received_);
+    if (received_.size() != (lowest_end_ - lowest_first_) * sizeof(Integer)) {
+      throw std::logic_error("rank exchange: the ghost shares do not match the lowest layer");
+    }
+    for (std::size_t i = 0; i < lowest_end_ - lowest_first_; ++i) {
+      Integer share;
+      std::memcpy(&share, received_.data() + i * sizeof(Integer), sizeof(Integer));
+      Integer& value = values[lowest_first_ + i];
+      Integer sum;
+      if (__builtin_add_overflow(value, share, &sum)) failure.record(state.particles.id[lowest_first_ + i], cause);
+      else value = sum;
+    }
+  }
+
+  // The owners' values of the lowest layer copied into the ghosts of the rank below.
+  template <class T>
+  void copy_to_ghosts(T* values) {
+    ranks::send_receive(below_, values + lowest_first_, (lowest_end_ - lowest_first_) * sizeof(T), above_, received_);
+    if (received_.size() != (ghost_end_ - ghost_first_) * sizeof(T)) {
+      throw std::logic_error("rank exchange: the owners' values do not match the ghost layer");
+    }
+    if (!received_.empty()) std::memcpy(values + ghost_first_, received_.data(), received_.size());
+  }
+
+  // This rank's own slots after the sort (the ghosts are the rest).
+  std::size_t owned_first() const { return owned_first_; }
+  std::size_t owned_end() const { return owned_end_; }
+
+  // Removes the ghosts (a run at the end, or at the front across a
+  // periodic seam, whose removal shifts the impulses' slots with the rest).
+  void drop_ghosts(State& state, Impulses& impulses) {
+    if (ghost_end_ == ghost_first_) return;
+    const std::size_t first = ghost_first_, end = ghost_end_;
+    ghost_first_ = ghost_end_ = 0;
+    for_each_array(state, [&](auto& values) { values.erase(values.begin() + first, values.begin() + end); });
+    if (first == 0) {
+      for (int axis = 0; axis < Dim; ++axis) impulses[axis] += end;
+    }
+  }
+
+  // Particles this rank has sent to their new owner since the engine was
+  // made, and those of them that crossed the periodic seam of the last axis.
+  std::int64_t migrated() const { return migrated_; }
+  std::int64_t migrated_across_seam() const { return migrated_across_seam_; }
+
+  int below() const { return below_; }
+  int above() const { return above_; }
+  std::int64_t first_layer() const { return first_layer_; }
+  std::int64_t end_layer() const { return end_layer_; }
+
+private:
+  static constexpr std::uint8_t stay = 0, up = 1, down = 2;
+
+  static std::int64_t layer_of(const State& state, std::size_t a) {
+    return state.grid.index_along(Dim - 1, state.particles.position[Dim - 1][a]);
+  }
+  int owner_of(std::int64_t layer) const {
+    return static_cast<int>(std::upper_bound(bounds_.begin(), bounds_.end(), layer) - bounds_.begin()) - 1;
+  }
+
+  // Every per-particle array of the state: positions, momenta, kinds, ids,
+  // the per-particle masses and constants (when not uniform), the density counts.
+  template <class Body>
+  static void for_each_array(State& state, Body&& body) {
+    auto& particles = state.particles;
+    for (int axis = 0; axis < Dim; ++axis) {
+      body(particles.position[axis]);
+      body(particles.momentum[axis]);
+    }
+    body(particles.kind);
+    body(particles.id);
+    if (!particles.mass.uniform()) body(particles.mass.values);
+    if (!particles.eos_constant.uniform()) body(particles.eos_constant.values);
+    body(state.density_count);
+  }
+
+  static void resize(State& state, std::size_t count) {
+    for_each_array(state, [&](auto& values) { values.resize(count); });
+  }
+
+  // Keeps the slots with keep_[a], in order (and their impulses, in place).
+  void compact(State& state, Impulses* impulses) {
+    const std::size_t count = state.size();
+    std::size_t kept = 0;
+    for (std::size_t a = 0; a < count; ++a) {
+      if (!keep_[a]) continue;
+      if (kept != a) {
+        for_each_array(state, [&](auto& values) { values[kept] = values[a]; });
+        if (impulses) {
+          for (int axis = 0; axis < Dim; ++axis) (*impulses)[axis][kept] = (*impulses)[axis][a];
+        }
+      }
+      ++kept;
+    }
+    resize(state, kept);
+  }
+
+  void clear_buffers(std::uint32_t id) {
+    if (buffer_x_ && id < buffer_x_->size()) (*buffer_x_)[id] = InformationBuffer{};
+    if (buffer_z_ && id < buffer_z_->size()) (*buffer_z_)[id] = InformationBuffer{};
+  }
+  bool with_buffers() const { return buffer_x_ && !buffer_x_->empty(); }
+
+  // A particle with everything it carries.
+  void pack_whole(slab_detail::Writer& writer, const State& state, std::size_t a) const {
+    const auto& particles = state.particles;
+    const std::uint32_t id = particles.id[a];
+    writer.put(id);
+    writer.put(particles.kind[a]);
+    for (int axis = 0; axis < Dim; ++axis) writer.put(particles.position[axis][a]);
+    for (int axis = 0; axis < Dim; ++axis) writer.put(particles.momentum[axis][a]);
+    if (!particles.mass.uniform()) writer.put(particles.mass.values[a]);
+    if (!particles.eos_constant.uniform()) writer.put(particles.eos_constant.values[a]);
+    writer.put(state.density_count[a]);
+    if (with_buffers()) {
+      writer.put_buffer((*buffer_x_)[id]);
+      writer.put_buffer((*buffer_z_)[id]);
+    }
+  }
+  // Into the slot `slot_for(id)` names (which must exist); returns it.
+  template <class SlotFor>
+  std::size_t unpack_whole(slab_detail::Reader& reader, State& state, SlotFor&& slot_for) {
+    auto& particles = state.particles;
+    const auto id = reader.get<std::uint32_t>();
+    const std::size_t slot = slot_for(id);
+    particles.id[slot] = id;
+    particles.kind[slot] = reader.get<Kind>();
+    for (int axis = 0; axis < Dim; ++axis) particles.position[axis][slot] = reader.get<Number>();
+    for (int axis = 0; axis < Dim; ++axis) particles.momentum[axis][slot] = reader.get<Number>();
+    if (!particles.mass.uniform()) particles.mass.values[slot] = reader.get<double>();
+    if (!particles.eos_constant.uniform()) particles.eos_constant.values[slot] = reader.get<double>();
+    state.density_count[slot] = reader.get<std::int64_t>();
+    if (with_buffers()) {
+      (*buffer_x_)[id] = reader.get_buffer();
+      (*buffer_z_)[id] = reader.get_buffer();
+    }
+    return slot;
+  }
+  void append_whole(State& state) {
+    slab_detail::Reader reader{received_.data(), received_.data() + received_.size()};
+    while (!reader.done()) {
+      unpack_whole(reader, state, [&](std::uint32_t) {
+        const std::size_t slot = state.size();
+        resize(state, slot + 1);
+        return slot;
+      });
+    }
+  }
+
+  // A ghost: what the pairs read (no momentum, no buffers).
+  static void pack_ghost(slab_detail::Writer& writer, const State& state, std::size_t a) {
+    const auto& particles = state.particles;
+    writer.put(particles.id[a]);
+    writer.put(particles.kind[a]);
+    for (int axis = 0; axis < Dim; ++axis) writer.put(particles.position[axis][a]);
+    if (!particles.mass.uniform()) writer.put(particles.mass.values[a]);
+    if (!particles.eos_constant.uniform()) writer.put(particles.eos_constant.values[a]);
+  }
+  static void unpack_ghost(slab_detail::Reader& reader, State& state) {
+    auto& particles = state.particles;
+    const std::size_t slot = state.size();
+    resize(state, slot + 1);
+    particles.id[slot] = reader.get<std::uint32_t>();
+    particles.kind[slot] = reader.get<Kind>();
+    for (int axis = 0; axis < Dim; ++axis) {
+      particles.position[axis][slot] = reader.get<Number>();
+      particles.momentum[axis][slot] = Number(0);
+    }
+    if (!particles.mass.uniform()) particles.mass.values[slot] = reader.get<double>();
+    if (!particles.eos_constant.uniform()) particles.eos_constant.values[slot] = reader.get<double>();
+    state.density_count[slot] = 0;
+  }
+
+  std::vector<std::int64_t> bounds_; // the ranks' first layers, and the layer count last
+  std::int64_t first_layer_ = 0, end_layer_ = 0;
+  int below_ = -1, above_ = -1; // the owners of the layers just below and just above this slab
+  std::size_t ghost_first_ = 0, ghost_end_ = 0;   // the ghosts' slots
+  std::size_t lowest_first_ = 0, lowest_end_ = 0; // this rank's lowest layer after the sort, as sent
+  std::size_t sent_ = 0;                          // particles of that layer sent as ghosts
+  std::size_t owned_first_ = 0, owned_end_ = 0;   // this rank's own slots after the sort
+  std::int64_t migrated_ = 0, migrated_across_seam_ = 0;
+  std::vector<InformationBuffer>* buffer_x_ = nullptr;
+  std::vector<InformationBuffer>* buffer_z_ = nullptr;
+  // Kept between steps: the exchange allocates only when a message grows.
+  std::vector<std::uint8_t> keep_, destination_;
+  std::vector<std::byte> up_, down_, out_, received_;
+};
+
+} // namespace revsph
