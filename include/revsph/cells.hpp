@@ -148,16 +148,18 @@ struct CellGrid {
   // cells with the later ones of its cell and those of the forward cells.
   std::int64_t rank_pair_candidates() const {
     std::int64_t total = 0;
-    for (std::int64_t cell = rank_first_cell; cell < rank_end_cell; ++cell) {
-      const std::int64_t here = start[cell + 1] - start[cell];
-      std::int64_t ahead = 0;
-      for (int k = 0; k < run_count[cell]; ++k) {
-        const Run& run = runs[cell * forward + k];
-        ahead += start[run.end_cell()] - start[run.first_cell];
-      }
-      total += here * (here - 1) / 2 + here * ahead;
-    }
+    for (std::int64_t cell = rank_first_cell; cell < rank_end_cell; ++cell) total += pair_candidates_of(cell);
     return total;
+  }
+  // The same for one cell.
+  std::int64_t pair_candidates_of(std::int64_t cell) const {
+    const std::int64_t here = start[cell + 1] - start[cell];
+    std::int64_t ahead = 0;
+    for (int k = 0; k < run_count[cell]; ++k) {
+      const Run& run = runs[cell * forward + k];
+      ahead += start[run.end_cell()] - start[run.first_cell];
+    }
+    return here * (here - 1) / 2 + here * ahead;
   }
 
   // Layer boundaries (parts + 1 of them, into `bounds`) splitting layers

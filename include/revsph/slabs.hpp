@@ -105,14 +105,27 @@ public:
 
   // Whole (every rank holds every particle, the same bits) to split: each
   // rank keeps the particles of its layers, in slot order, with their
-  // impulses when those are valid. The layers are balanced by particle
-  // count at the first split and then kept for the run.
+  // impulses when those are valid. At the first split the layers are
+  // divided so the ranks test about equal numbers of candidate pairs (the
+  // pair loops are most of a step), or hold equal numbers of particles
+  // when the state is not sorted at its positions; the division is kept
+  // for the run. It changes no bit, only who does the work.
   void split_state(State& state, Impulses impulses, long long& damped_steps) {
     const int rank = ranks::rank(), count = ranks::count();
     const std::int64_t layers = state.grid.count[Dim - 1];
     if (bounds_.empty()) {
+      // Sorted at these positions: the impulses are valid only after a
+      // force evaluation, which sorts, and no drift since.
+      const bool sorted = state.impulses_valid;
+      const std::int64_t per_layer = state.grid.cells_per_layer();
       std::vector<std::int64_t> before(static_cast<std::size_t>(layers) + 1, 0);
-      for (std::size_t a = 0; a < state.size(); ++a) before[static_cast<std::size_t>(layer_of(state, a)) + 1]++;
+      if (sorted) {
+        for (std::int64_t cell = 0; cell < layers * per_layer; ++cell) {
+          before[static_cast<std::size_t>(cell / per_layer) + 1] += state.grid.pair_candidates_of(cell) + 1;
+        }
+      } else {
+        for (std::size_t a = 0; a < state.size(); ++a) before[static_cast<std::size_t>(layer_of(state, a)) + 1]++;
+      }
       for (std::int64_t layer = 0; layer < layers; ++layer) before[layer + 1] += before[layer];
       CellGrid<Dim>::balanced_layers(0, layers, count, [&](std::int64_t layer) { return before[layer]; }, bounds_);
     }

@@ -81,7 +81,9 @@ bool drive(RunContext& context, long long steps, const std::string& label, long 
     const long long chunk = std::min({to_sample, to_snapshot, steps - done});
     const long long before = engine.steps_done();
     const long long base = done;
+    const double communication_before = ranks::communication_seconds();
     engine.advance(chunk, [&](long long k) { progress.update(base + k); });
+    context.step_communication_seconds += ranks::communication_seconds() - communication_before;
     done += engine.steps_done() - before;
     if (engine.stop_requested()) break;
     long long error = -1;

@@ -18,6 +18,9 @@ struct RunContext {
   std::unique_ptr<RunOutput> output;
   int threads = 1;
   bool restarted = false;
+  // This rank's time in MPI calls (waiting included) during the steps,
+  // setup and output excluded (ranks.hpp counts all of them).
+  double step_communication_seconds = 0;
 };
 
 // Throws InputError for bad input (nothing is written before the scene and

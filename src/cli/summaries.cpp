@@ -19,11 +19,13 @@ long long peak_rss_bytes() {
 namespace {
 
 // Every rank's share of the pair loop at the last sort (`candidates`: each
-// rank's candidate pairs, gathered), and the time it spent communicating;
-// a collective call (every rank builds the summary).
-void add_rank_json(JsonObject& json, const Engine& engine, const std::vector<std::int64_t>& candidates) {
+// rank's candidate pairs, gathered), and the time it spent communicating,
+// in all and during the steps; a collective call (every rank builds the summary).
+void add_rank_json(JsonObject& json, const RunContext& context, const std::vector<std::int64_t>& candidates) {
+  const Engine& engine = *context.engine;
   const std::vector<std::int64_t> particles = ranks::gather_all(engine.rank_load().particles);
   const double communication = ranks::largest(ranks::communication_seconds());
+  const double step_communication = ranks::largest(context.step_communication_seconds);
   const double memory = ranks::largest(static_cast<double>(peak_rss_bytes()));
   std::int64_t migrations[2] = {engine.rank_load().migrated, engine.rank_load().migrated_across_seam};
   ranks::sum(migrations, 2);
@@ -35,7 +37,8 @@ void add_rank_json(JsonObject& json, const Engine& engine, const std::vector<std
       .add("rank_particles_max", static_cast<long long>(*std::max_element(particles.begin(), particles.end())))
       .add("rank_pair_candidates_min", static_cast<long long>(*std::min_element(candidates.begin(), candidates.end())))
       .add("rank_pair_candidates_max", static_cast<long long>(*std::max_element(candidates.begin(), candidates.end())))
-      .add("communication_seconds_max", communication);
+      .add("communication_seconds_max", communication)
+      .add("step_communication_seconds_max", step_communication);
 }
 
 } // namespace
@@ -66,7 +69,7 @@ void add_common_json(JsonObject& json, const RunContext& context) {
   long long total = 0;
   for (std::int64_t share : candidates) total += share;
   json.add("pair_candidates", total);
-  if (ranks::distributed()) add_rank_json(json, *context.engine, candidates);
+  if (ranks::distributed()) add_rank_json(json, context, candidates);
   const DissipationReport dissipation = context.engine->dissipation();
   if (dissipation.buffered) {
     json.add("buffer_bits_total", static_cast<long long>(dissipation.buffer_bits_total))
