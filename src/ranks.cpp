@@ -292,24 +292,52 @@ void send_receive(int to, const void* data, std::size_t bytes, int from, std::ve
 #ifdef REVSPH_WITH_MPI
   if (rank_count <= 1) return;
   if (bytes > static_cast<std::size_t>(INT32_MAX)) throw std::runtime_error("rank exchange: more than 2 GiB to one rank");
-  const int partner_to = to < 0 ? MPI_PROC_NULL : to;
-  const int partner_from = from < 0 ? MPI_PROC_NULL : from;
-  std::uint64_t outgoing = bytes, incoming = 0;
+  // One message each way: the size is read from the arriving message.
   timed([&] {
-    MPI_Sendrecv(&outgoing, 1, MPI_UINT64_T, partner_to, 1, &incoming, 1, MPI_UINT64_T, partner_from, 1, MPI_COMM_WORLD,
-                 MPI_STATUS_IGNORE);
-  });
-  if (from < 0) incoming = 0;
-  received.resize(incoming);
-  timed([&] {
-    MPI_Sendrecv(data, static_cast<int>(bytes), MPI_BYTE, partner_to, 2, received.data(), static_cast<int>(incoming),
-                 MPI_BYTE, partner_from, 2, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    MPI_Request sending = MPI_REQUEST_NULL;
+    if (to >= 0) MPI_Isend(data, static_cast<int>(bytes), MPI_BYTE, to, 3, MPI_COMM_WORLD, &sending);
+    if (from >= 0) {
+      MPI_Status status;
+      MPI_Probe(from, 3, MPI_COMM_WORLD, &status);
+      int incoming = 0;
+      MPI_Get_count(&status, MPI_BYTE, &incoming);
+      received.resize(static_cast<std::size_t>(incoming));
+      MPI_Recv(received.data(), incoming, MPI_BYTE, from, 3, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    }
+    MPI_Wait(&sending, MPI_STATUS_IGNORE);
   });
 #else
   (void)to;
   (void)data;
   (void)bytes;
   (void)from;
+#endif
+}
+
+void send_receive_known(int to, const void* data, std::size_t bytes, int from, void* destination, std::size_t expected) {
+#ifdef REVSPH_WITH_MPI
+  if (rank_count <= 1) return;
+  if (bytes > static_cast<std::size_t>(INT32_MAX) || expected > static_cast<std::size_t>(INT32_MAX)) {
+    throw std::runtime_error("rank exchange: more than 2 GiB to one rank");
+  }
+  int arrived = 0;
+  timed([&] {
+    MPI_Status status;
+    MPI_Sendrecv(data, to >= 0 ? static_cast<int>(bytes) : 0, MPI_BYTE, to >= 0 ? to : MPI_PROC_NULL, 4, destination,
+                 from >= 0 ? static_cast<int>(expected) : 0, MPI_BYTE, from >= 0 ? from : MPI_PROC_NULL, 4, MPI_COMM_WORLD,
+                 &status);
+    if (from >= 0) MPI_Get_count(&status, MPI_BYTE, &arrived);
+  });
+  if (from >= 0 && static_cast<std::size_t>(arrived) != expected) {
+    throw std::logic_error("rank exchange: a halo message has another size than its layer");
+  }
+#else
+  (void)to;
+  (void)data;
+  (void)bytes;
+  (void)from;
+  (void)destination;
+  (void)expected;
 #endif
 }
 

@@ -112,7 +112,7 @@ public:
     density(state);
     if constexpr (splittable) {
       if (split) {
-        slabs.sum_into_owners(state, state.density_count.data(), failure, "lattice overflow in the density count");
+        slabs.sum_into_owners(state, std::array{state.density_count.data()}, failure, "lattice overflow in the density count");
         failure.raise_if_failed(step);
         slabs.copy_to_ghosts(state.density_count.data());
       }
@@ -202,9 +202,7 @@ private:
     std::size_t first_own = 0, end_own = count;
     if (state.ownership.split) {
       if constexpr (Slabs<Dim, Number>::supported) {
-        for (int axis = 0; axis < Dim; ++axis) {
-          slabs.sum_into_owners(state, impulse_[axis], failure, "lattice overflow in the impulse");
-        }
+        slabs.sum_into_owners(state, impulse_, failure, "lattice overflow in the impulse");
         first_own = slabs.owned_first();
         end_own = slabs.owned_end();
       }

@@ -80,6 +80,9 @@ void agree_on_failure(FailureSlot& failure);
 // may each send to the other. A partner of -1 means none: nothing is sent
 // (received) and `received` comes back empty.
 void send_receive(int to, const void* data, std::size_t bytes, int from, std::vector<std::byte>& received);
+// The same when the receiver knows the size: `expected` bytes into
+// `destination` (a message of another size is an internal error).
+void send_receive_known(int to, const void* data, std::size_t bytes, int from, void* destination, std::size_t expected);
 
 // Whether each rank holds its own particles only (slabs.hpp), so that a
 // failure one rank records must be agreed before any rank raises it

@@ -73,6 +73,7 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
                           "advanced by half a drift's worth before and after each drift in integer counts, so the step "
                           "stays reversible; it is not a function of the positions, so no Hamiltonian is conserved exactly");
   }
+  choose_rank_layout();
   compute_forces();
   if (scene.relaxation_steps > 0 && start == EngineStart::fresh) relax(scene.relaxation_steps, scene.relaxation_damping);
   if (scene.wave_mode.enabled) info_.setup_steps.push_back(excite_wave_mode(state_, scene));
@@ -91,7 +92,6 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
   energy_watch_.every = scene.energy_check_every;
   energy_watch_.dissipative = scene.viscosity > 0 || scene.particle_scale_damping > 0;
   energy_watch_.start(energy(), energy_floor_, steps_);
-  choose_rank_layout();
 }
 
 template <int Dim, class Number>
@@ -182,10 +182,12 @@ void Simulation<Dim, Number>::relax(long long steps, double damping) {
   // The relaxed state at t = 0 does not depend on the particle-scale
   // damping, so a run with it starts where the run without it does.
   relaxing_ = true;
+  if (split_capable_) split_state();
   for (long long n = 0; n < steps; ++n) {
     step();
     damp_momenta(state_, damping);
   }
+  gather();
   relaxing_ = false;
   std::ostringstream text;
   text << "relaxation: " << steps << " damped steps (damping " << damping << " per step), max speed left "

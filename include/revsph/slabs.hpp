@@ -268,33 +268,37 @@ public:
     owned_end_ = ghosts > 0 && ghost_first_ != 0 ? ghost_first_ : state.size();
   }
 
-  // The shares the pairs added to ghosts, added to their owners' values
-  // (a sum that leaves the type's range is recorded as a failure of
-  // `cause` at that particle); then the ghosts hold junk until copied.
-  template <class Integer>
-  void sum_into_owners(const State& state, Integer* values, FailureSlot& failure, const char* cause) {
-    ranks::send_receive(above_, values + ghost_first_, (ghost_end_ - ghost_first_) * sizeof(Integer), below_, received_);
-    if (received_.size() != (lowest_end_ - lowest_first_) * sizeof(Integer)) {
-      throw std::logic_error("rank exchange: the ghost shares do not match the lowest layer");
+  // The shares the pairs added to ghosts, added to their owners' values,
+  // every array of `arrays` in one message (a sum that leaves the type's
+  // range is recorded as a failure of `cause` at that particle); then the
+  // ghosts hold junk until copied.
+  template <class Integer, std::size_t Arrays>
+  void sum_into_owners(const State& state, const std::array<Integer*, Arrays>& arrays, FailureSlot& failure,
+                       const char* cause) {
+    const std::size_t ghosts = ghost_end_ - ghost_first_, lowest = lowest_end_ - lowest_first_;
+    out_.resize(Arrays * ghosts * sizeof(Integer));
+    for (std::size_t k = 0; k < Arrays; ++k) {
+      if (ghosts > 0) std::memcpy(out_.data() + k * ghosts * sizeof(Integer), arrays[k] + ghost_first_, ghosts * sizeof(Integer));
     }
-    for (std::size_t i = 0; i < lowest_end_ - lowest_first_; ++i) {
-      Integer share;
-      std::memcpy(&share, received_.data() + i * sizeof(Integer), sizeof(Integer));
-      Integer& value = values[lowest_first_ + i];
-      Integer sum;
-      if (__builtin_add_overflow(value, share, &sum)) failure.record(state.particles.id[lowest_first_ + i], cause);
-      else value = sum;
+    received_.resize(Arrays * lowest * sizeof(Integer));
+    ranks::send_receive_known(above_, out_.data(), out_.size(), below_, received_.data(), received_.size());
+    for (std::size_t k = 0; k < Arrays; ++k) {
+      for (std::size_t i = 0; i < lowest; ++i) {
+        Integer share;
+        std::memcpy(&share, received_.data() + (k * lowest + i) * sizeof(Integer), sizeof(Integer));
+        Integer& value = arrays[k][lowest_first_ + i];
+        Integer sum;
+        if (__builtin_add_overflow(value, share, &sum)) failure.record(state.particles.id[lowest_first_ + i], cause);
+        else value = sum;
+      }
     }
   }
 
   // The owners' values of the lowest layer copied into the ghosts of the rank below.
   template <class T>
   void copy_to_ghosts(T* values) {
-    ranks::send_receive(below_, values + lowest_first_, (lowest_end_ - lowest_first_) * sizeof(T), above_, received_);
-    if (received_.size() != (ghost_end_ - ghost_first_) * sizeof(T)) {
-      throw std::logic_error("rank exchange: the owners' values do not match the ghost layer");
-    }
-    if (!received_.empty()) std::memcpy(values + ghost_first_, received_.data(), received_.size());
+    ranks::send_receive_known(below_, values + lowest_first_, (lowest_end_ - lowest_first_) * sizeof(T), above_,
+                              values + ghost_first_, (ghost_end_ - ghost_first_) * sizeof(T));
   }
 
   // This rank's own slots after the sort (the ghosts are the rest).
