@@ -451,6 +451,7 @@ int command_info(const CommonOptions& common) {
       std::printf("reversible: no\n");
       for (const auto& term : info.irreversible_terms) std::printf("  irreversible: %s\n", term.c_str());
     }
+    if (!info.rank_layout.empty()) std::printf("%d ranks share the state as %s\n", ranks::count(), info.rank_layout.c_str());
     if (common.json) std::printf("%s\n", info_json(context).text().c_str());
     return 0;
   });
