@@ -79,6 +79,11 @@ for scene in dam_viscous dam_continuity trex_damped; do
   check "$scene on 3 ranks: the state is whole on every rank, and says why" \
     grep -q '"rank_layout":"replicated: ' "$scene.3.json"
 done
+timeout 300 mpirun -n 2 "$revsph" info "$cases/dam_break_coarse.toml" > info2.txt 2> /dev/null
+check "info on 2 ranks: says the ranks share the state as slabs" grep -q "^2 ranks share the state as slabs" info2.txt
+timeout 300 mpirun -n 2 "$revsph" info "$cases/dam_break_coarse.toml" --set sph.viscosity=0.05 > info2v.txt 2> /dev/null
+check "info on 2 ranks: says why the viscous dam break is whole on every rank" \
+  grep -q "^2 ranks share the state as replicated: the pair viscosity" info2v.txt
 # The vortex's particles change owner, some across the periodic seam,
 # and its roundtrips above came back exactly on every rank count.
 for k in 2 3 4; do
