@@ -53,12 +53,6 @@ public:
   // The split of the state between the ranks (slabs.hpp), used while
   // state.ownership.split is set.
   Slabs<Dim, Number> slabs;
-  // This rank's share of the pair loop at the last evaluation of a split
-  // state: its own particles and the candidate pairs it tested.
-  struct SplitLoad {
-    bool known = false;
-    std::int64_t particles = 0, pair_candidates = 0;
-  } split_load;
 
   Forces(const Scene& scene, double time_step) : eos(scene.eos), kernel(scene.kernel), dt(time_step) {
     for (int axis = 0; axis < Dim; ++axis) gravity[axis] = scene.gravity[axis];
@@ -120,12 +114,9 @@ public:
     pressure(state, failure, step);
     impulses(state, failure, step);
     if constexpr (splittable) {
-      if (split) {
-        const auto& grid = state.grid;
-        split_load = {true, static_cast<std::int64_t>(grid.start[grid.rank_end_cell] - grid.start[grid.rank_first_cell]),
-                      grid.rank_pair_candidates()};
-        slabs.drop_ghosts(state, impulse_);
-      }
+      // The cell grid keeps the sort's layout, ghosts included, until the
+      // next sort: rank_load reads this rank's share of the pairs from it.
+      if (split) slabs.drop_ghosts(state, impulse_);
     }
     state.impulses_valid = true;
   }

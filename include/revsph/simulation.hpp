@@ -77,14 +77,12 @@ public:
     return scene_.wave_mode.enabled ? wave_mode_amplitude_of(state_, scene_, split()) : std::nan("");
   }
   double energy_change_max() const override { return energy_watch_.largest; }
+  // From the grid of the last sort, which a split state keeps with its
+  // ghosts until the next one.
   RankLoad rank_load() const override {
-    if (forces_.split_load.known) {
-      return {forces_.split_load.particles, forces_.split_load.pair_candidates, forces_.slabs.migrated(),
-              forces_.slabs.migrated_across_seam()};
-    }
     const auto& grid = state_.grid;
     return {static_cast<std::int64_t>(grid.start[grid.rank_end_cell] - grid.start[grid.rank_first_cell]),
-            grid.rank_pair_candidates()};
+            grid.rank_pair_candidates(), forces_.slabs.migrated(), forces_.slabs.migrated_across_seam()};
   }
   void check_energy() override;
   std::pair<Vector3, Vector3> fluid_bounds() const override { return fluid_bounds_of(state_, split()); }

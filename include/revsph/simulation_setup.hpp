@@ -116,7 +116,6 @@ void Simulation<Dim, Number>::choose_rank_layout() {
 template <int Dim, class Number>
 void Simulation<Dim, Number>::split_state() {
   if constexpr (Slabs<Dim, Number>::supported) {
-    forces_.split_load.known = false;
     forces_.slabs.split_state(state_, forces_.impulse_arrays(), atmosphere_.reversible_damping.damped_steps());
   }
 }

@@ -192,8 +192,10 @@ public:
     drop_ghosts(state, impulses);
     const std::size_t count = state.size();
     destination_.resize(count);
+    layer_.resize(count);
     for (std::size_t a = 0; a < count; ++a) {
       const std::int64_t layer = layer_of(state, a);
+      layer_[a] = layer;
       std::uint8_t where = stay;
       if (layer < first_layer_ || layer >= end_layer_) {
         const int owner = owner_of(layer);
@@ -216,7 +218,7 @@ public:
         clear_buffers(state.particles.id[a]);
         ++migrated_;
         // Out of the last rank's top layer into layer 0, or the other way.
-        const std::int64_t layer = layer_of(state, a);
+        const std::int64_t layer = layer_[a];
         if ((layer == 0 && end_layer_ == state.grid.count[Dim - 1]) || (first_layer_ == 0 && layer == state.grid.count[Dim - 1] - 1)) {
           ++migrated_across_seam_;
         }
@@ -322,10 +324,6 @@ public:
   std::int64_t migrated() const { return migrated_; }
   std::int64_t migrated_across_seam() const { return migrated_across_seam_; }
 
-  int below() const { return below_; }
-  int above() const { return above_; }
-  std::int64_t first_layer() const { return first_layer_; }
-  std::int64_t end_layer() const { return end_layer_; }
 
 private:
   static constexpr std::uint8_t stay = 0, up = 1, down = 2;
@@ -462,6 +460,7 @@ private:
   std::vector<InformationBuffer>* buffer_z_ = nullptr;
   // Kept between steps: the exchange allocates only when a message grows.
   std::vector<std::uint8_t> keep_, destination_;
+  std::vector<std::int64_t> layer_; // each slot's layer after the drift
   std::vector<std::byte> up_, down_, out_, received_;
 };
 
