@@ -229,6 +229,59 @@ void gather_all_bytes(const void* data, std::size_t bytes, std::vector<std::byte
   if (bytes > 0) std::memcpy(all.data(), data, bytes);
 }
 
+void gather_bytes_to_root(const void* data, std::size_t bytes, std::vector<std::byte>& all) {
+#ifdef REVSPH_WITH_MPI
+  if (rank_count > 1) {
+    static std::vector<std::int64_t> sizes;
+    sizes.assign(static_cast<std::size_t>(rank_count), 0);
+    const auto mine = static_cast<std::int64_t>(bytes);
+    timed([&] { MPI_Gather(&mine, 1, MPI_INT64_T, sizes.data(), 1, MPI_INT64_T, 0, MPI_COMM_WORLD); });
+    constexpr std::size_t piece = std::size_t(1) << 30; // within MPI's int counts
+    constexpr int tag = 7;
+    if (this_rank != 0) {
+      all.clear();
+      const auto* first = static_cast<const std::byte*>(data);
+      timed([&] {
+        for (std::size_t at = 0; at < bytes; at += piece) {
+          MPI_Send(first + at, static_cast<int>(std::min(piece, bytes - at)), MPI_BYTE, 0, tag, MPI_COMM_WORLD);
+        }
+      });
+      return;
+    }
+    std::size_t total = 0;
+    for (std::int64_t size : sizes) total += static_cast<std::size_t>(size);
+    all.resize(total);
+    if (bytes > 0) std::memcpy(all.data(), data, bytes);
+    std::size_t offset = bytes;
+    timed([&] {
+      for (int from = 1; from < rank_count; ++from) {
+        const auto size = static_cast<std::size_t>(sizes[static_cast<std::size_t>(from)]);
+        for (std::size_t at = 0; at < size; at += piece) {
+          MPI_Recv(all.data() + offset + at, static_cast<int>(std::min(piece, size - at)), MPI_BYTE, from, tag, MPI_COMM_WORLD,
+                   MPI_STATUS_IGNORE);
+        }
+        offset += size;
+      }
+    });
+    return;
+  }
+#endif
+  all.resize(bytes);
+  if (bytes > 0) std::memcpy(all.data(), data, bytes);
+}
+
+void broadcast_from_root(void* data, std::size_t bytes) {
+#ifdef REVSPH_WITH_MPI
+  if (rank_count > 1) {
+    if (bytes > static_cast<std::size_t>(INT32_MAX)) throw std::logic_error("rank exchange: a broadcast of more than 2 GiB");
+    timed([&] { MPI_Bcast(data, static_cast<int>(bytes), MPI_BYTE, 0, MPI_COMM_WORLD); });
+  }
+#else
+  (void)data;
+  (void)bytes;
+#endif
+}
+
 namespace {
 // Shares fit MPI's int counts, or the loop is not split.
 bool splittable(std::size_t count) { return rank_count > 1 && count <= static_cast<std::size_t>(INT32_MAX); }

@@ -109,6 +109,23 @@ check "restart: 3 then 2 ranks give the hash of one rank uninterrupted" [ "$(has
 check "restart: the last snapshot of 3 then 2 ranks has the integers of one rank's" \
   "$revsph" diff first/trex_reversible_000000040.h5 alone/trex_reversible_000000040.h5
 
+# A roundtrip with its snapshots on 3 ranks: each snapshot is written by
+# rank 0 from the whole state gathered onto it while the other ranks keep
+# their slabs; every one has the integers of one rank's, and the time
+# series (energies summed exactly over the ranks) has the same bytes.
+on_ranks 3 roundtrip "${trex_run[@]}" --out round3 > round3.out 2> round3.err
+check "roundtrip with snapshots on 3 ranks: exact (exit 0)" [ $? -eq 0 ]
+"$revsph" roundtrip "${trex_run[@]}" --threads 1 --out round1 > /dev/null 2>&1
+written=0
+for snapshot in round1/*.h5; do
+  "$revsph" diff "$snapshot" "round3/$(basename "$snapshot")" > /dev/null 2>&1 || { echo "differs: $snapshot"; written=-1000; }
+  written=$((written + 1))
+done
+check "roundtrip with snapshots on 3 ranks: every snapshot (start, turn, end and between) equals one rank's" \
+  [ "$written" -ge 3 -a "$(ls round3/*.h5 | wc -l)" = "$(ls round1/*.h5 | wc -l)" ]
+check "roundtrip with snapshots on 3 ranks: the time series of one rank, byte for byte" \
+  cmp round1/trex_reversible_timeseries.csv round3/trex_reversible_timeseries.csv
+
 # SIGTERM to mpirun (which passes it to the ranks): the ranks agree on
 # the step to stop after, rank 0 writes the checkpoint, and a resume on
 # another rank count gives the hash of the run uninterrupted.

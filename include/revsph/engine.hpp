@@ -179,12 +179,18 @@ public:
   virtual double time() const = 0; // s, signed: reversed steps count back
   virtual int direction() const = 0;
   virtual StateRecord export_state() = 0;
-  // Collective on several ranks: afterwards every rank holds the whole
-  // state, with its forces, until the next advance() splits it again, so
-  // one rank alone may read it (the output of rank 0). A no-op on one rank
-  // and on a state that is not split. The whole-state reads here
-  // (state_hash, export_state, ...) gather first by themselves.
-  virtual void gather() = 0;
+  // The whole state on rank 0, for reads by rank 0 alone (its output):
+  // hold_whole_on_root is collective on several ranks and gathers a split
+  // state onto rank 0 (with its forces), the other ranks keeping their
+  // slabs; release_whole (local) gives rank 0 its slab back. Held, the
+  // whole-state reads below are local and valid on rank 0; the reads that
+  // combine the ranks' shares (energy, total_momentum, ...) and advance()
+  // must wait for the release. Holds nest. Use WholeStateOnRoot.
+  // Not held, a whole-state read (state_hash, compare_to_reference, ...)
+  // is collective and gives every rank the same value; export_state then
+  // leaves the whole state on every rank until the next advance().
+  virtual void hold_whole_on_root() = 0;
+  virtual void release_whole() = 0;
   // Replaces the state with a record of the same scene (same particles,
   // width and quanta); throws InputError naming what does not match.
   virtual void import_state(const StateRecord& record) = 0;
@@ -193,6 +199,19 @@ public:
   virtual void request_stop() = 0;
   virtual void clear_stop() = 0; // after a stop has been handled, so the engine can run on
   virtual bool stop_requested() const = 0;
+};
+
+// The whole state held on rank 0 for the lifetime of this object (see
+// Engine::hold_whole_on_root); every rank constructs it at the same point.
+class WholeStateOnRoot {
+public:
+  explicit WholeStateOnRoot(Engine& engine) : engine_(engine) { engine_.hold_whole_on_root(); }
+  ~WholeStateOnRoot() { engine_.release_whole(); }
+  WholeStateOnRoot(const WholeStateOnRoot&) = delete;
+  WholeStateOnRoot& operator=(const WholeStateOnRoot&) = delete;
+
+private:
+  Engine& engine_;
 };
 
 // Builds particles and lattice from the scene. Throws InputError when the

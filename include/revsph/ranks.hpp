@@ -60,6 +60,11 @@ std::vector<std::int64_t> gather_all(std::int64_t value);
 // The concatenation of every rank's bytes, in rank order, into `all`
 // (resized; its capacity is kept, so repeated gathers do not allocate).
 void gather_all_bytes(const void* data, std::size_t bytes, std::vector<std::byte>& all);
+// The same concatenation on rank 0 alone (no size limit: each rank's bytes
+// come in pieces); on the other ranks `all` is left empty.
+void gather_bytes_to_root(const void* data, std::size_t bytes, std::vector<std::byte>& all);
+// Rank 0's `bytes` bytes at `data` copied to every rank's `data`.
+void broadcast_from_root(void* data, std::size_t bytes);
 
 // A per-particle loop split between the ranks: this rank's slots
 // [first, end) of `count`, the ranks' shares in rank order.

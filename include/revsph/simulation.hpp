@@ -44,36 +44,46 @@ public:
   void advance(long long steps, const ProgressCallback& progress) override;
   void flip_momenta() override;
   std::uint64_t state_hash() override {
-    gather();
-    const std::uint64_t phase_space = phase_space_hash();
-    const LiveParts<Dim, Number> parts{state_,        state_.slots_by_id(), info_.lattice.width,
-                                       info_.lattice.quanta, signed_steps_, direction_,
-                                       atmosphere_.walls.calibration()};
-    return state_hash_of_parts(parts, phase_space, dt_, scene_.canonical_text);
+    return read_on_root(std::uint64_t{0}, [&] {
+      const std::uint64_t phase_space = phase_space_hash_of(live_view());
+      const LiveParts<Dim, Number> parts{state_,        state_.slots_by_id(), info_.lattice.width,
+                                         info_.lattice.quanta, signed_steps_, direction_,
+                                         atmosphere_.walls.calibration()};
+      return state_hash_of_parts(parts, phase_space, dt_, scene_.canonical_text);
+    });
   }
   std::uint64_t phase_space_hash() override {
-    gather();
-    return phase_space_hash_of(live_view());
+    return read_on_root(std::uint64_t{0}, [&] { return phase_space_hash_of(live_view()); });
   }
   LatticeArrays lattice_arrays() override;
   void perturb_position(std::size_t id, int axis, long long units) override;
   // On a split state the reads below combine the ranks' shares (collective).
-  std::vector<std::string> total_momentum() const override { return total_momentum_of(state_, split()); }
+  std::vector<std::string> total_momentum() const override {
+    require_slabs("total_momentum");
+    return total_momentum_of(state_, split());
+  }
   EnergyReport energy() override {
+    require_slabs("energy");
     ensure_forces();
     return energy_of(state_, forces_, split());
   }
   double max_speed() const override {
+    require_slabs("max_speed");
     const double local = max_speed_of(state_, atmosphere_.current_flow());
     return split() ? ranks::largest(local) : local;
   }
-  double max_speed_seen() const override { return split() ? ranks::largest(max_speed_seen_) : max_speed_seen_; }
+  double max_speed_seen() const override {
+    require_slabs("max_speed_seen");
+    return split() ? ranks::largest(max_speed_seen_) : max_speed_seen_;
+  }
   DissipationReport dissipation() const override {
+    require_slabs("dissipation");
     DissipationReport report = atmosphere_.reversible_damping.report();
     if (split() && report.buffered) report = dissipation_over_ranks(report);
     return report;
   }
   double wave_mode_amplitude() const override {
+    require_slabs("wave_mode_amplitude");
     return scene_.wave_mode.enabled ? wave_mode_amplitude_of(state_, scene_, split()) : std::nan("");
   }
   double energy_change_max() const override { return energy_watch_.largest; }
@@ -85,14 +95,23 @@ public:
             grid.rank_pair_candidates(), forces_.slabs.migrated(), forces_.slabs.migrated_across_seam()};
   }
   void check_energy() override;
-  std::pair<Vector3, Vector3> fluid_bounds() const override { return fluid_bounds_of(state_, split()); }
+  std::pair<Vector3, Vector3> fluid_bounds() const override {
+    require_slabs("fluid_bounds");
+    return fluid_bounds_of(state_, split());
+  }
+  // Rank 0 alone keeps the reference of a split state.
   void save_reference() override {
-    gather();
-    reference_.save(live_view());
+    read_on_root(false, [&] {
+      reference_.save(live_view());
+      return true;
+    });
+    if (ranks::distributed() && !ranks::root() && split()) reference_ = ReferenceState<Dim, Number>{};
   }
   CompareReport compare_to_reference() override {
-    gather();
-    return compare_to(live_view(), reference_);
+    const bool collective = whole_held_ == 0 && split();
+    CompareReport report = read_on_root(CompareReport{}, [&] { return compare_to(live_view(), reference_); });
+    if (collective) broadcast_report(report);
+    return report;
   }
   const EngineInfo& info() const override { return info_; }
   long long steps_done() const override { return steps_; }
@@ -100,13 +119,35 @@ public:
   int direction() const override { return direction_; }
   StateRecord export_state() override;
   void import_state(const StateRecord& record) override;
-  void gather() override;
+  void hold_whole_on_root() override;
+  void release_whole() override;
   void request_stop() override { stop_ = 1; }
   void clear_stop() override { stop_ = 0; }
   bool stop_requested() const override { return stop_ != 0; }
 
 private:
   bool split() const { return state_.ownership.split; }
+  // The reads that combine the ranks' shares need every rank's own slab.
+  void require_slabs(const char* read) const {
+    if (gathered_to_root_) throw std::logic_error(std::string(read) + " while the whole state is held on rank 0");
+  }
+  // The whole state on every rank (collective on a split state), with its
+  // forces, until the next advance() splits it again.
+  void gather_everywhere();
+  // `read()` of the whole state. Not held and split: collective, read on
+  // rank 0 and copied to every rank (the plain value types; others get
+  // `otherwise` and copy what they need). Held or not split: local.
+  template <class Value, class Read>
+  Value read_on_root(Value otherwise, Read&& read) {
+    const bool collective = whole_held_ == 0 && split();
+    WholeStateOnRoot hold(*this);
+    Value value = (!collective || ranks::root()) ? read() : otherwise;
+    if constexpr (std::is_arithmetic_v<Value>) {
+      if (collective) ranks::broadcast_from_root(&value, sizeof value);
+    }
+    return value;
+  }
+  static void broadcast_report(CompareReport& report);
   // Whole to split (slabs.hpp), before the steps of advance(), when the
   // run can be split (split_capable_).
   void split_state();
@@ -204,6 +245,8 @@ private:
   double energy_floor_ = 0; // J, smallest scale the energy change is measured against
   bool relaxing_ = false;   // in the damped steps before t = 0: the particle-scale damping is off
   bool split_capable_ = false; // several ranks, and every term of the scene works on a split state
+  int whole_held_ = 0;          // holds of the whole state on rank 0 (hold_whole_on_root), on every rank
+  bool gathered_to_root_ = false; // the outermost hold gathered a split state onto rank 0
 };
 
 // ---------------------------------------------------------------------------
@@ -423,6 +466,7 @@ void Simulation<Dim, Number>::step() {
 
 template <int Dim, class Number>
 void Simulation<Dim, Number>::advance(long long steps, const ProgressCallback& progress) {
+  if (whole_held_ > 0) throw std::logic_error("advance while the whole state is held on rank 0");
   if (split_capable_ && !split() && steps > 0) split_state();
   ensure_forces();
   const long long report_every = std::max(1LL, steps / 100);
@@ -460,6 +504,7 @@ void Simulation<Dim, Number>::negate_momenta() {
 
 template <int Dim, class Number>
 void Simulation<Dim, Number>::flip_momenta() {
+  require_slabs("flip_momenta");
   // Checked here too, so the steps since the last good check are all in
   // one direction and a rewind can undo them.
   check_energy();

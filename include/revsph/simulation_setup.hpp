@@ -121,16 +121,58 @@ void Simulation<Dim, Number>::split_state() {
 }
 
 template <int Dim, class Number>
-void Simulation<Dim, Number>::gather() {
+void Simulation<Dim, Number>::gather_everywhere() {
   if constexpr (Slabs<Dim, Number>::supported) {
     if (split()) {
       const std::size_t total = static_cast<std::size_t>(info_.fluid_particles + info_.wall_particles);
       forces_.impulse_arrays() = forces_.slabs.gather_state(state_, forces_.impulse_arrays(),
-                                                            atmosphere_.reversible_damping.damped_steps(), total);
+                                                            atmosphere_.reversible_damping.damped_steps(), total, true);
       max_speed_seen_ = ranks::largest(max_speed_seen_);
     }
   }
   ensure_forces();
+}
+
+template <int Dim, class Number>
+void Simulation<Dim, Number>::hold_whole_on_root() {
+  if (whole_held_++ > 0) return;
+  ensure_forces(); // collective on a split state: before the gather, so the impulses travel with it
+  if constexpr (Slabs<Dim, Number>::supported) {
+    if (split()) {
+      const std::size_t total = static_cast<std::size_t>(info_.fluid_particles + info_.wall_particles);
+      forces_.impulse_arrays() = forces_.slabs.gather_state(state_, forces_.impulse_arrays(),
+                                                            atmosphere_.reversible_damping.damped_steps(), total, false);
+      gathered_to_root_ = true;
+    }
+  }
+}
+
+template <int Dim, class Number>
+void Simulation<Dim, Number>::release_whole() {
+  if (whole_held_ == 0 || --whole_held_ > 0) return;
+  if constexpr (Slabs<Dim, Number>::supported) {
+    if (gathered_to_root_ && ranks::root()) {
+      forces_.slabs.split_again(state_, forces_.impulse_arrays(), atmosphere_.reversible_damping.damped_steps());
+    }
+  }
+  gathered_to_root_ = false;
+}
+
+template <int Dim, class Number>
+void Simulation<Dim, Number>::broadcast_report(CompareReport& report) {
+  std::int64_t counts[3] = {report.particles_differing, report.buffers_differing, report.state_differing};
+  ranks::broadcast_from_root(counts, sizeof counts);
+  ranks::broadcast_from_root(&report.max_position_difference, sizeof report.max_position_difference);
+  std::uint8_t exact = report.exact ? 1 : 0;
+  ranks::broadcast_from_root(&exact, 1);
+  std::uint64_t length = report.max_lattice_difference.size();
+  ranks::broadcast_from_root(&length, sizeof length);
+  report.max_lattice_difference.resize(length);
+  ranks::broadcast_from_root(report.max_lattice_difference.data(), length);
+  report.particles_differing = counts[0];
+  report.buffers_differing = counts[1];
+  report.state_differing = counts[2];
+  report.exact = exact != 0;
 }
 
 template <int Dim, class Number>
@@ -186,7 +228,7 @@ void Simulation<Dim, Number>::relax(long long steps, double damping) {
     step();
     damp_momenta(state_, damping);
   }
-  gather();
+  gather_everywhere();
   relaxing_ = false;
   std::ostringstream text;
   text << "relaxation: " << steps << " damped steps (damping " << damping << " per step), max speed left "
@@ -201,7 +243,7 @@ void Simulation<Dim, Number>::relax(long long steps, double damping) {
 
 template <int Dim, class Number>
 StateRecord Simulation<Dim, Number>::export_state() {
-  gather();
+  if (whole_held_ == 0) gather_everywhere();
   StateRecord record;
   record.width = info_.lattice.width;
   record.quanta = info_.lattice.quanta;
@@ -218,7 +260,7 @@ StateRecord Simulation<Dim, Number>::export_state() {
 
 template <int Dim, class Number>
 void Simulation<Dim, Number>::import_state(const StateRecord& record) {
-  gather();
+  gather_everywhere();
   import_particles(state_, info_.lattice, record);
   import_calibration(record);
   atmosphere_.reversible_damping.import_buffers(record);
@@ -237,7 +279,7 @@ void Simulation<Dim, Number>::import_state(const StateRecord& record) {
 template <int Dim, class Number>
 LatticeArrays Simulation<Dim, Number>::lattice_arrays() {
   using Traits = NumberTraits<Number>;
-  gather();
+  gather_everywhere();
   LatticeArrays arrays;
   auto& particles = state_.particles;
   arrays.width = info_.lattice.width;
@@ -260,7 +302,7 @@ template <int Dim, class Number>
 void Simulation<Dim, Number>::perturb_position(std::size_t id, int axis, long long units) {
   using Traits = NumberTraits<Number>;
   if (axis < 0 || axis >= Dim) throw InputError("perturb: axis " + std::to_string(axis) + " of a " + std::to_string(Dim) + "D scene");
-  gather();
+  gather_everywhere();
   const auto slot_of = state_.slots_by_id();
   if (id >= slot_of.size()) throw InputError("perturb: no particle " + std::to_string(id) + " (" + std::to_string(slot_of.size()) + " particles)");
   Number& q = state_.particles.position[axis][slot_of[id]];

@@ -147,10 +147,13 @@ public:
     ranks::set_state_split(true);
   }
 
-  // Split to whole: every rank gets every particle, in id order, with its
-  // impulses when they are valid (returned, laid out for the whole state),
-  // its buffers and the sum of the ranks' damped particle-steps.
-  Impulses gather_state(State& state, Impulses impulses, long long& damped_steps, std::size_t total) {
+  // Split to whole, on every rank or on rank 0 alone: the rank that
+  // receives gets every particle, in id order, with its impulses when they
+  // are valid (returned, laid out for the whole state), its buffers and the
+  // sum of the ranks' damped particle-steps. On rank 0 alone, the other
+  // ranks keep their slabs as they are, and `split_again` gives rank 0 its
+  // own slab and damped steps back.
+  Impulses gather_state(State& state, Impulses impulses, long long& damped_steps, std::size_t total, bool every_rank) {
     drop_ghosts(state, impulses);
     const bool with_impulses = state.impulses_valid;
     out_.clear();
@@ -161,7 +164,11 @@ public:
         for (int axis = 0; axis < Dim; ++axis) writer.put(impulses[axis][a]);
       }
     }
-    ranks::gather_all_bytes(out_.data(), out_.size(), received_);
+    if (every_rank) ranks::gather_all_bytes(out_.data(), out_.size(), received_);
+    else ranks::gather_bytes_to_root(out_.data(), out_.size(), received_);
+    const std::vector<std::int64_t> damped = ranks::gather_all(damped_steps);
+    if (!every_rank && !ranks::root()) return impulses;
+    own_damped_steps_ = damped_steps;
     resize(state, total);
     Impulses whole{};
     Number* base = reinterpret_cast<Number*>(state.impulse_storage.get());
@@ -176,12 +183,20 @@ public:
       ++placed;
     }
     if (placed != total) throw std::logic_error("rank exchange: the ranks' particles do not make the whole state");
-    const std::vector<std::int64_t> damped = ranks::gather_all(damped_steps);
     damped_steps = 0;
     for (std::int64_t part : damped) damped_steps += part;
     state.ownership.split = false;
-    ranks::set_state_split(false);
+    if (every_rank) ranks::set_state_split(false);
     return whole;
+  }
+
+  // After a gather to rank 0 alone, on rank 0: its own slab again, as
+  // before the gather (local: the other ranks kept theirs).
+  void split_again(State& state, Impulses impulses, long long& damped_steps) {
+    split_state(state, impulses, damped_steps);
+    damped_steps = own_damped_steps_;
+    received_.clear();
+    received_.shrink_to_fit();
   }
 
   // Before the sort of a force evaluation on a split state: the particles
@@ -456,6 +471,7 @@ private:
   std::size_t sent_ = 0;                          // particles of that layer sent as ghosts
   std::size_t owned_first_ = 0, owned_end_ = 0;   // this rank's own slots after the sort
   std::int64_t migrated_ = 0, migrated_across_seam_ = 0;
+  long long own_damped_steps_ = 0; // rank 0's own, while it holds the whole state
   std::vector<InformationBuffer>* buffer_x_ = nullptr;
   std::vector<InformationBuffer>* buffer_z_ = nullptr;
   // Kept between steps: the exchange allocates only when a message grows.

@@ -14,6 +14,7 @@
 #include <csignal>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <omp.h>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -88,8 +89,9 @@ bool drive(RunContext& context, long long steps, const std::string& label, long 
     if (engine.stop_requested()) break;
     long long error = -1;
     const bool at_snapshot = done % snapshot_every == 0 || done == steps;
-    // Rank 0 alone reads the state below: every rank gathers it first.
-    if (at_snapshot && output.writes_anywhere) engine.gather();
+    // Rank 0 alone reads the state below: every rank holds it there first.
+    std::optional<WholeStateOnRoot> whole;
+    if (at_snapshot && output.writes_anywhere) whole.emplace(engine);
     if (at_snapshot && output.enabled()) {
       if (done < steps) output.snapshot(engine);
       if (reversal && reversal->enabled) {
@@ -108,6 +110,7 @@ bool drive(RunContext& context, long long steps, const std::string& label, long 
         }
       }
     }
+    whole.reset(); // the reads of the time series combine the ranks' shares
     if (done % sample_every == 0 || done == steps) output.sample(engine, error);
   }
   progress.finish();
@@ -304,7 +307,7 @@ bool roundtrip_legs(RunContext& context, long long steps, bool backward_first, l
   record.hash_turn = hex64(engine.state_hash());
   record.energy_turn = engine.energy();
   record.dissipation_turn = engine.dissipation();
-  if (context.output->enabled()) {
+  if (context.output->writes_anywhere) { // snapshot is collective; rank 0 writes and draws
     record.turn_snapshot = context.output->snapshot(engine, "turn");
     record.picture = context.output->picture(context.output->last_state());
   }
@@ -364,11 +367,13 @@ int command_roundtrip(const CommonOptions& common, const RunOptions& options) {
     ReversalCheck reversal;
     reversal.enabled = engine.info().fluid_particles + engine.info().wall_particles <= 200000;
     if (!context.restarted) context.output->snapshot(engine);
-    if (context.output->writes_anywhere) engine.gather();
-    if (context.output->enabled() && reversal.enabled) {
-      const StateRecord start = engine.export_state();
-      reversal.positions[start.signed_steps] =
-          positions_of(start, std::ldexp(1.0, engine.info().lattice.quanta.position_exponent));
+    if (context.output->writes_anywhere) {
+      const WholeStateOnRoot whole(engine);
+      if (context.output->enabled() && reversal.enabled) {
+        const StateRecord start = engine.export_state();
+        reversal.positions[start.signed_steps] =
+            positions_of(start, std::ldexp(1.0, engine.info().lattice.quanta.position_exponent));
+      }
     }
     context.output->sample(engine);
     Timing timing;

@@ -108,7 +108,7 @@ SnapshotMetadata RunOutput::metadata(Engine& engine, const StateRecord& state) c
 
 std::string RunOutput::snapshot(Engine& engine, const std::string& tag) {
   if (!writes_anywhere) return "";
-  engine.gather(); // collective: every rank calls snapshot, rank 0 writes
+  const WholeStateOnRoot whole(engine); // collective: every rank calls snapshot, rank 0 writes
   if (!enabled()) return "";
   char name[64];
   std::snprintf(name, sizeof name, "_%09lld", engine.steps_done());
