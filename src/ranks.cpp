@@ -74,6 +74,16 @@ bool gather_layout(const std::vector<std::int64_t>& sizes, std::vector<int>& cou
   return true;
 }
 
+// The next message from `from` with `tag`, of the size it arrives with.
+void receive_message(int from, int tag, std::vector<std::byte>& into) {
+  MPI_Status status;
+  MPI_Probe(from, tag, MPI_COMM_WORLD, &status);
+  int incoming = 0;
+  MPI_Get_count(&status, MPI_BYTE, &incoming);
+  into.resize(static_cast<std::size_t>(incoming));
+  MPI_Recv(into.data(), incoming, MPI_BYTE, from, tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+}
+
 bool launched_by_mpirun() {
   return std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMIX_RANK") || std::getenv("PMI_SIZE");
 }
@@ -229,45 +239,25 @@ void gather_all_bytes(const void* data, std::size_t bytes, std::vector<std::byte
   if (bytes > 0) std::memcpy(all.data(), data, bytes);
 }
 
-void gather_bytes_to_root(const void* data, std::size_t bytes, std::vector<std::byte>& all) {
+void send_to_root(const void* data, std::size_t bytes) {
 #ifdef REVSPH_WITH_MPI
-  if (rank_count > 1) {
-    static std::vector<std::int64_t> sizes;
-    sizes.assign(static_cast<std::size_t>(rank_count), 0);
-    const auto mine = static_cast<std::int64_t>(bytes);
-    timed([&] { MPI_Gather(&mine, 1, MPI_INT64_T, sizes.data(), 1, MPI_INT64_T, 0, MPI_COMM_WORLD); });
-    constexpr std::size_t piece = std::size_t(1) << 30; // within MPI's int counts
-    constexpr int tag = 7;
-    if (this_rank != 0) {
-      all.clear();
-      const auto* first = static_cast<const std::byte*>(data);
-      timed([&] {
-        for (std::size_t at = 0; at < bytes; at += piece) {
-          MPI_Send(first + at, static_cast<int>(std::min(piece, bytes - at)), MPI_BYTE, 0, tag, MPI_COMM_WORLD);
-        }
-      });
-      return;
-    }
-    std::size_t total = 0;
-    for (std::int64_t size : sizes) total += static_cast<std::size_t>(size);
-    all.resize(total);
-    if (bytes > 0) std::memcpy(all.data(), data, bytes);
-    std::size_t offset = bytes;
-    timed([&] {
-      for (int from = 1; from < rank_count; ++from) {
-        const auto size = static_cast<std::size_t>(sizes[static_cast<std::size_t>(from)]);
-        for (std::size_t at = 0; at < size; at += piece) {
-          MPI_Recv(all.data() + offset + at, static_cast<int>(std::min(piece, size - at)), MPI_BYTE, from, tag, MPI_COMM_WORLD,
-                   MPI_STATUS_IGNORE);
-        }
-        offset += size;
-      }
-    });
-    return;
-  }
+  if (rank_count <= 1) return;
+  if (bytes > static_cast<std::size_t>(INT32_MAX)) throw std::logic_error("rank exchange: a piece of more than 2 GiB");
+  timed([&] { MPI_Send(data, static_cast<int>(bytes), MPI_BYTE, 0, 7, MPI_COMM_WORLD); });
+#else
+  (void)data;
+  (void)bytes;
 #endif
-  all.resize(bytes);
-  if (bytes > 0) std::memcpy(all.data(), data, bytes);
+}
+
+void receive_from(int from, std::vector<std::byte>& piece) {
+  piece.clear();
+#ifdef REVSPH_WITH_MPI
+  if (rank_count <= 1) return;
+  timed([&] { receive_message(from, 7, piece); });
+#else
+  (void)from;
+#endif
 }
 
 void broadcast_from_root(void* data, std::size_t bytes) {
@@ -280,6 +270,26 @@ void broadcast_from_root(void* data, std::size_t bytes) {
   (void)data;
   (void)bytes;
 #endif
+}
+
+double sum_in_rank_order(const double* values, std::size_t count) {
+  double sum = 0.0;
+#ifdef REVSPH_WITH_MPI
+  constexpr int tag = 8;
+  if (rank_count > 1 && this_rank > 0) {
+    timed([&] { MPI_Recv(&sum, 1, MPI_DOUBLE, this_rank - 1, tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE); });
+  }
+#endif
+  for (std::size_t i = 0; i < count; ++i) sum += values[i];
+#ifdef REVSPH_WITH_MPI
+  if (rank_count > 1) {
+    timed([&] {
+      if (this_rank + 1 < rank_count) MPI_Send(&sum, 1, MPI_DOUBLE, this_rank + 1, tag, MPI_COMM_WORLD);
+      MPI_Bcast(&sum, 1, MPI_DOUBLE, rank_count - 1, MPI_COMM_WORLD);
+    });
+  }
+#endif
+  return sum;
 }
 
 namespace {
@@ -349,14 +359,7 @@ void send_receive(int to, const void* data, std::size_t bytes, int from, std::ve
   timed([&] {
     MPI_Request sending = MPI_REQUEST_NULL;
     if (to >= 0) MPI_Isend(data, static_cast<int>(bytes), MPI_BYTE, to, 3, MPI_COMM_WORLD, &sending);
-    if (from >= 0) {
-      MPI_Status status;
-      MPI_Probe(from, 3, MPI_COMM_WORLD, &status);
-      int incoming = 0;
-      MPI_Get_count(&status, MPI_BYTE, &incoming);
-      received.resize(static_cast<std::size_t>(incoming));
-      MPI_Recv(received.data(), incoming, MPI_BYTE, from, 3, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-    }
+    if (from >= 0) receive_message(from, 3, received);
     MPI_Wait(&sending, MPI_STATUS_IGNORE);
   });
 #else

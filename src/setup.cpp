@@ -168,7 +168,7 @@ void append_particle(const Scene& scene, const SiteConstants& constants, const V
 
 } // namespace
 
-InitialParticles generate_particles(const Scene& scene) {
+InitialParticles generate_particles(const Scene& scene, const SiteFilter& keep) {
   const int dim = scene.dimension;
   InitialParticles result;
   const SiteGrid grid = site_grid(scene);
@@ -180,7 +180,7 @@ InitialParticles generate_particles(const Scene& scene) {
   std::mt19937_64 random(scene.seed);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   const std::size_t total = grid.total();
-  reserve_sites(scene, total, result);
+  if (!keep) reserve_sites(scene, total, result);
   for (std::size_t linear = 0; linear < total; ++linear) {
     std::size_t rest = linear;
     Vector3 x{0, 0, 0};
@@ -202,7 +202,10 @@ InitialParticles generate_particles(const Scene& scene) {
       }
     }
     const Vector3 v = is_fluid ? initial_velocity(scene, x, random, unit) : Vector3{0, 0, 0};
+    const std::size_t id = result.generated++;
+    if (keep && !keep(x, scene.terrain.enabled && under_ground)) continue;
     append_particle(scene, constants, x, v, is_wall, under_ground, squeeze, result);
+    if (keep) result.id.push_back(static_cast<std::uint32_t>(id)); // without a filter the id is the index
   }
   return result;
 }

@@ -7,6 +7,8 @@
 # written on 3 ranks and continued on 2, the same failure step and
 # particle on 1 and 3 ranks, and the golden hashes of `revsph verify` on 3
 # ranks. The control: a changed seed changes the hash at every rank count.
+# A split run holds its slab only (the output rank the whole state at its
+# snapshots and hashes): the other ranks' memory is below one rank's.
 # The scenes whose terms allow it split the state between the ranks
 # (slabs); their particles migrate between ranks, across the periodic
 # seam too.
@@ -91,6 +93,21 @@ for k in 2 3 4; do
   check "vortex on $k ranks: particles migrated across the periodic seam" \
     [ "$(field vortex.$k.json rank_migrations_across_seam)" -gt 0 ]
 done
+
+# Memory: a split run generates its slab's particles only, so the rank
+# that does not write the output peaks well below one rank holding the
+# whole state (1M particles: about 74 MB against 100 MB, 20 MB of it the
+# program and MPI). The control: the continuity density, replicated,
+# holds the whole state on every rank and does not.
+big_box=("$cases/perturbed_box.toml" --set particles.spacing=0.0009765625 --steps 2)
+"$revsph" run "${big_box[@]}" --threads 1 --no-output --json > big1.json 2> /dev/null
+on_ranks 2 run "${big_box[@]}" --no-output --json > big2.json 2> /dev/null
+on_ranks 2 run "${big_box[@]}" --set sph.density=\"continuity\" --no-output --json > big2c.json 2> /dev/null
+one_rank=$(field big1.json peak_rss_bytes)
+check "memory: on 2 ranks the rank without the output peaks below 0.85 of one rank's ($one_rank bytes)" \
+  python3 -c "import sys; sys.exit(0 if $(field big2.json peak_rss_bytes_min) < 0.85 * $one_rank else 1)"
+check "memory control: replicated on 2 ranks, every rank peaks above 0.85 of one rank's" \
+  python3 -c "import sys; sys.exit(0 if $(field big2c.json peak_rss_bytes_min) >= 0.85 * $one_rank else 1)"
 
 # The control: another seed jitters the particles differently.
 for k in 1 2 3 4; do

@@ -3,7 +3,8 @@
 `revsph run ... --json --no-output`, the medians of the summaries'
 wall_seconds (the step loop, setup excluded), of the whole process's
 elapsed time (setup included) and of particle-steps per second, and the
-ratios.
+ratios; with the peak memory of the process (of each rank's largest and
+smallest on several ranks).
 
 The order within a round alternates (a then b, then b then a), because on
 this machine whichever command runs first in a pair can be favoured by a
@@ -33,7 +34,10 @@ def run(command):
     out = subprocess.run(shlex.split(command) + ["--json", "--no-output"], capture_output=True, text=True, check=True)
     elapsed = time.perf_counter() - start
     summary = json.loads(out.stdout.strip().splitlines()[-1])
-    return summary["wall_seconds"], summary["particle_steps_per_second"], summary["state_hash"], elapsed
+    # bytes: the process's peak; on several ranks the largest and smallest rank's
+    memory = (summary.get("peak_rss_bytes_max", summary.get("peak_rss_bytes")),
+              summary.get("peak_rss_bytes_min", summary.get("peak_rss_bytes")))
+    return summary["wall_seconds"], summary["particle_steps_per_second"], summary["state_hash"], elapsed, memory
 
 
 def main():
@@ -47,8 +51,8 @@ def main():
     for round_index in range(args.rounds):
         order = ("a", "b") if round_index % 2 == 0 else ("b", "a")
         for name in order:
-            seconds, rate, state_hash, elapsed = run(getattr(args, name))
-            results[name].append((seconds, rate, elapsed))
+            seconds, rate, state_hash, elapsed, memory = run(getattr(args, name))
+            results[name].append((seconds, rate, elapsed, memory))
             hashes[name].add(state_hash)
     report = {}
     for name in ("a", "b"):
@@ -58,6 +62,8 @@ def main():
                         "median_particle_steps_per_second": statistics.median(r[1] for r in results[name]),
                         "elapsed_seconds": [r[2] for r in results[name]],
                         "median_elapsed_seconds": statistics.median(r[2] for r in results[name]),
+                        "peak_rss_bytes_max": max(r[3][0] for r in results[name]),
+                        "peak_rss_bytes_min": min(r[3][1] for r in results[name]),
                         "state_hashes": sorted(hashes[name])}
     report["a_over_b_wall_seconds"] = report["a"]["median_wall_seconds"] / report["b"]["median_wall_seconds"]
     report["a_over_b_elapsed_seconds"] = report["a"]["median_elapsed_seconds"] / report["b"]["median_elapsed_seconds"]

@@ -76,10 +76,13 @@ EnergyReport energy_of(const LatticeState<Dim, Number>& state, const Forces<Dim,
 
 // Total mass of the fluid particles, kg (per metre of depth in 2D).
 template <int Dim, class Number>
-double fluid_mass_of(const LatticeState<Dim, Number>& state) {
-  double mass = 0;
-  for (std::size_t a = 0; a < state.size(); ++a) mass += state.particles.kind[a] == Kind::fluid ? state.particles.mass[a] : 0.0;
-  return mass;
+double fluid_mass_of(const LatticeState<Dim, Number>& state, bool over_ranks = false) {
+  ExactSum mass;
+  for (std::size_t a = 0; a < state.size(); ++a) {
+    if (state.particles.kind[a] == Kind::fluid) mass.add(state.particles.mass[a]);
+  }
+  if (over_ranks) ranks::sum(mass);
+  return mass.value();
 }
 
 // Largest fluid speed relative to the background flow, m/s.

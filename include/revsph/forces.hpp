@@ -92,6 +92,30 @@ public:
   // dropped at the end (slabs.hpp); `sorted` is never set then.
   void evaluate(State& state, double kick, bool sorted, FailureSlot& failure, long long step) {
     impulse_scale = kick * dt / state.momentum_quantum;
+    sort_and_density(state, sorted, failure, step);
+    pressure(state, failure, step);
+    impulses(state, failure, step);
+    if constexpr (Slabs<Dim, Number>::supported) {
+      // The cell grid keeps the sort's layout, ghosts included, until the
+      // next sort: rank_load reads this rank's share of the pairs from it.
+      if (state.ownership.split) slabs.drop_ghosts(state, impulse_);
+    }
+    state.impulses_valid = true;
+  }
+
+  // The summation density alone at the current q (the setup's): sorted,
+  // and on a split state exchanged, with the ghosts' shares summed into
+  // their owners and the ghosts dropped. The impulses are left invalid.
+  void density_at_positions(State& state, FailureSlot& failure, long long step) {
+    sort_and_density(state, false, failure, step);
+    if constexpr (Slabs<Dim, Number>::supported) {
+      if (state.ownership.split) slabs.drop_ghosts(state, impulse_);
+    }
+  }
+
+  // Sort (unless `sorted`) and the summation density, the ghosts' shares
+  // summed into their owners and the owners' counts copied to the ghosts.
+  void sort_and_density(State& state, bool sorted, FailureSlot& failure, long long step) {
     constexpr bool splittable = Slabs<Dim, Number>::supported;
     const bool split = splittable && state.ownership.split;
     if (!sorted) {
@@ -111,17 +135,9 @@ public:
         slabs.copy_to_ghosts(state.density_count.data());
       }
     }
-    pressure(state, failure, step);
-    impulses(state, failure, step);
-    if constexpr (splittable) {
-      // The cell grid keeps the sort's layout, ghosts included, until the
-      // next sort: rank_load reads this rank's share of the pairs from it.
-      if (split) slabs.drop_ghosts(state, impulse_);
-    }
-    state.impulses_valid = true;
   }
 
-  // The summation density's integer counts (the continuity density is state).
+  // The counts of `density` on this rank's pairs, summed over the ranks of a whole state.
   void density(State& state) const {
     if (state.continuity) return;
     const std::size_t count = state.size();

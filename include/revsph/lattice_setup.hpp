@@ -9,20 +9,20 @@
 #include "revsph/scene.hpp"
 #include "revsph/setup.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <stdexcept>
 #include <limits>
 #include <string>
 #include <vector>
 
 namespace revsph {
 
-// Quanta, box, geometry and grid; then the particles of `initial` on the
-// lattice (ids in generation order; their masses moved out of `initial`)
-// and the wall band. Throws InputError
-// when a particle does not fit the lattice.
+// Quanta, box, geometry and cell grid: what the scene fixes before any
+// particle is placed.
 template <int Dim, class Number>
-void build_lattice_state(const Scene& scene, const LatticeChoice& lattice, InitialParticles& initial,
-                         LatticeState<Dim, Number>& state) {
+void build_lattice_geometry(const Scene& scene, const LatticeChoice& lattice, LatticeState<Dim, Number>& state) {
   using Traits = NumberTraits<Number>;
   if constexpr (Traits::is_lattice) {
     state.position_quantum = lattice.quanta.position();
@@ -57,21 +57,38 @@ void build_lattice_state(const Scene& scene, const LatticeChoice& lattice, Initi
   geometry.support = scene.support_radius();
   geometry.support_squared = geometry.support * geometry.support;
   state.grid.build(extent_quanta, geometry.support / state.position_quantum, periodic, Traits::is_lattice ? 1.0 : 0.0);
+}
 
-  const std::size_t count = initial.size();
-  if (count > std::numeric_limits<std::uint32_t>::max()) {
-    throw InputError(scene.source_path + ": " + std::to_string(count) + " particles; at most 2^32 - 1 are supported");
+// The lattice coordinate of a real one (m, absolute) along `axis`; false
+// when it does not fit the lattice.
+template <int Dim, class Number>
+bool lattice_coordinate(const LatticeState<Dim, Number>& state, int axis, double x, Number& q) {
+  return NumberTraits<Number>::from_real((x - state.box_lower[axis]) / state.position_quantum, q);
+}
+
+// The particles of `initial` on the lattice of build_lattice_geometry
+// (their ids those of `initial`, their masses moved out of it) and the
+// wall band of these particles. Throws InputError when a particle does not
+// fit the lattice.
+template <int Dim, class Number>
+void place_particles(const Scene& scene, const LatticeChoice& lattice, InitialParticles& initial,
+                     LatticeState<Dim, Number>& state) {
+  using Traits = NumberTraits<Number>;
+  const auto& geometry = state.geometry;
+  if (initial.generated > std::numeric_limits<std::uint32_t>::max()) {
+    throw InputError(scene.source_path + ": " + std::to_string(initial.generated) + " particles; at most 2^32 - 1 are supported");
   }
+  const std::size_t count = initial.size();
   auto& particles = state.particles;
   particles.resize(count);
   for (std::size_t i = 0; i < count; ++i) {
     particles.kind[i] = initial.kind[i];
-    particles.id[i] = static_cast<std::uint32_t>(i);
+    particles.id[i] = initial.id_of(i);
     for (int axis = 0; axis < Dim; ++axis) {
-      double q = (initial.position[axis][i] - state.box_lower[axis]) / state.position_quantum;
       double p = initial.velocity[axis].empty() ? 0.0 : initial.mass[i] * initial.velocity[axis][i] / state.momentum_quantum;
-      if (!Traits::from_real(q, particles.position[axis][i]) || !Traits::from_real(p, particles.momentum[axis][i])) {
-        throw InputError(scene.source_path + ": lattice: particle " + std::to_string(i) + " does not fit the " +
+      if (!lattice_coordinate(state, axis, initial.position[axis][i], particles.position[axis][i]) ||
+          !Traits::from_real(p, particles.momentum[axis][i])) {
+        throw InputError(scene.source_path + ": lattice: particle " + std::to_string(initial.id_of(i)) + " does not fit the " +
                          width_name(lattice.width) + " lattice");
       }
     }
@@ -96,6 +113,22 @@ void build_lattice_state(const Scene& scene, const LatticeChoice& lattice, Initi
   }
 }
 
+// A per-particle value of the generation (InitialParticles), by id: the
+// rank's generated particles, their ids ascending (InitialParticles::id;
+// empty when every particle was kept, the id being the index).
+struct GeneratedValues {
+  const std::vector<std::uint32_t>* ids = nullptr;
+  std::vector<double> values; // empty when the scene has none
+  bool empty() const { return values.empty(); }
+  double operator[](std::uint32_t id) const {
+    const std::vector<std::uint32_t>& all = *ids;
+    if (all.empty() || (id < all.size() && all[id] == id)) return values[id]; // every particle from 0 up to id is here
+    const auto at = std::lower_bound(all.begin(), all.end(), id);
+    if (at == all.end() || *at != id) throw std::logic_error("setup: a particle's generated value is on another rank");
+    return values[static_cast<std::size_t>(at - all.begin())];
+  }
+};
+
 // The equation-of-state constant of every particle, from its SPH density at
 // the initial positions, so the start has the intended pressure everywhere,
 // free surfaces and walls included (the reference-density correction of
@@ -104,7 +137,7 @@ void build_lattice_state(const Scene& scene, const LatticeChoice& lattice, Initi
 // empty) and the profile's K (stratified gas, may be empty).
 template <int Dim, class Number>
 void assign_eos_constants(const Scene& scene, const Forces<Dim, Number>& forces, LatticeState<Dim, Number>& state,
-                          const std::vector<double>& hydrostatic_by_id, const std::vector<double>& entropy_by_id) {
+                          const GeneratedValues& hydrostatic_by_id, const GeneratedValues& entropy_by_id) {
   const Eos& eos = forces.eos;
   auto& particles = state.particles;
   const bool per_particle_constant = eos.type == EosType::liquid || (eos.type == EosType::ideal_gas && !entropy_by_id.empty());

@@ -62,14 +62,16 @@ struct LatticeState {
   std::size_t size() const { return particles.size(); }
 
   void allocate_buffers() {
-    const std::size_t count = size();
-    density_count.resize(count);
-    // The sort's cell index and order (2 x 4 bytes) fit the pressure factor's
-    // 8; its reorder buffer (the widest array: a Number or 8 bytes) the impulses.
-    static_assert(Dim * sizeof(Number) >= 8);
-    static_assert(std::is_trivially_destructible_v<Number>); // storage reused without destructors
-    pressure_storage = std::make_unique_for_overwrite<std::byte[]>(count * sizeof(double));
-    impulse_storage = std::make_unique_for_overwrite<std::byte[]>(count * Dim * sizeof(Number));
+    density_count.resize(size());
+    allocate_storage(size());
+  }
+  // Room in the scratch storage for `count` slots (a split state's
+  // particles and ghosts, with a quarter more when it grows, so a slab that
+  // fluctuates reallocates rarely; or, `exact`, the whole state gathered
+  // onto one rank). What the storage held is lost: the caller's impulses
+  // are invalid.
+  void reserve_buffers(std::size_t count, bool exact = false) {
+    if (count > storage_slots_) allocate_storage(exact ? count : count + count / 4);
   }
 
   // m, in box coordinates.
@@ -147,6 +149,16 @@ struct LatticeState {
   }
 
 private:
+  void allocate_storage(std::size_t count) {
+    // The sort's cell index and order (2 x 4 bytes) fit the pressure factor's
+    // 8; its reorder buffer (the widest array: a Number or 8 bytes) the impulses.
+    static_assert(Dim * sizeof(Number) >= 8);
+    static_assert(std::is_trivially_destructible_v<Number>); // storage reused without destructors
+    pressure_storage = std::make_unique_for_overwrite<std::byte[]>(count * sizeof(double));
+    impulse_storage = std::make_unique_for_overwrite<std::byte[]>(count * Dim * sizeof(Number));
+    storage_slots_ = count;
+  }
+  std::size_t storage_slots_ = 0;        // the slots pressure_storage and impulse_storage hold
   std::vector<std::uint32_t> cell_fill_; // the sort's counts and fill pointers, threads x cells
 };
 

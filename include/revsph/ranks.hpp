@@ -60,11 +60,17 @@ std::vector<std::int64_t> gather_all(std::int64_t value);
 // The concatenation of every rank's bytes, in rank order, into `all`
 // (resized; its capacity is kept, so repeated gathers do not allocate).
 void gather_all_bytes(const void* data, std::size_t bytes, std::vector<std::byte>& all);
-// The same concatenation on rank 0 alone (no size limit: each rank's bytes
-// come in pieces); on the other ranks `all` is left empty.
-void gather_bytes_to_root(const void* data, std::size_t bytes, std::vector<std::byte>& all);
+// One message to rank 0, and on rank 0 the next message from rank `from`
+// (into `piece`, resized; its capacity is kept): for a stream of pieces
+// that rank 0 takes rank by rank, so neither end holds it all at once.
+void send_to_root(const void* data, std::size_t bytes);
+void receive_from(int from, std::vector<std::byte>& piece);
 // Rank 0's `bytes` bytes at `data` copied to every rank's `data`.
 void broadcast_from_root(void* data, std::size_t bytes);
+// The double sum of every rank's `values` taken one after another, rank 0's
+// first: the sum one process holding them all in that order computes, the
+// same bits on every rank (rank by rank, so for setup steps, not the loop).
+double sum_in_rank_order(const double* values, std::size_t count);
 
 // A per-particle loop split between the ranks: this rank's slots
 // [first, end) of `count`, the ranks' shares in rank order.

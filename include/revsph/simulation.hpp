@@ -151,8 +151,12 @@ private:
   // Whole to split (slabs.hpp), before the steps of advance(), when the
   // run can be split (split_capable_).
   void split_state();
-  // Whether this run splits its state between the ranks (info_.rank_layout says why not).
-  void choose_rank_layout();
+  // Whether this run splits its state between the ranks (info_.rank_layout
+  // says why not), from the scene and the cell grid.
+  void choose_rank_layout(const Scene& scene);
+  // The fluid and wall particles and the first particle's mass into info_,
+  // over the ranks of a split setup.
+  void count_particles(bool over_ranks);
   DissipationReport dissipation_over_ranks(const DissipationReport& local) const;
   // The state and its dissipation buffers in id order, for the hash and the comparison.
   LatticeView<Dim, Number> live_view() {
@@ -217,7 +221,7 @@ private:
   }
   // The sponge, the lateral zones and the pair viscosity, reversible
   // (buffered) or not, and the lines `info` lists them under.
-  void set_up_dissipation(const Scene& scene);
+  void set_up_dissipation(const Scene& scene, std::size_t particles);
   // Damped steps before t = 0 (irreversible, a setup step).
   void relax(long long steps, double damping);
 

@@ -7,6 +7,7 @@
 
 #include "revsph/names.hpp"
 #include "revsph/simulation.hpp"
+#include "revsph/slab_setup.hpp"
 #include "revsph/math.hpp"
 
 namespace revsph {
@@ -39,33 +40,58 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
   }
 
   // Particles onto the lattice. The real-coordinate set is freed before the
-  // step buffers are allocated, to keep the peak memory down.
-  auto initial = std::make_unique<InitialParticles>(generate_particles(scene));
-  build_lattice_state(scene, lattice, *initial, state_);
+  // step buffers are allocated, to keep the peak memory down. A run split
+  // between the ranks is split from here on: each rank generates the scene
+  // and keeps the particles of its own layers (slab_setup.hpp), and the
+  // steps below that need the other ranks' particles combine them.
+  build_lattice_geometry(scene, lattice, state_);
+  choose_rank_layout(scene);
+  const bool over_ranks = split_capable_;
+  SiteFilter keep;
+  std::vector<std::int64_t> bounds;
+  if (over_ranks) {
+    bounds = divide_layers_at_start(scene, state_, ranks::count());
+    keep = slab_filter(scene, state_, bounds[static_cast<std::size_t>(ranks::rank())],
+                       bounds[static_cast<std::size_t>(ranks::rank()) + 1]);
+  }
+  // A refusal some ranks meet stops every rank with the lowest one's text.
+  auto agreed = [&](auto&& body) {
+    if (over_ranks) on_every_rank_or_none(body);
+    else body();
+  };
+  auto initial = std::make_unique<InitialParticles>(generate_particles(scene, keep));
+  const std::size_t total = initial->generated;
+  agreed([&] { place_particles(scene, lattice, *initial, state_); });
+  if (over_ranks) {
+    agree_on_wall_band(state_);
+    forces_.slabs.start_split(state_, std::move(bounds));
+  }
   drift_scale_ = dt_ * state_.momentum_quantum / state_.position_quantum;
   forces_.impulse_scale = kick_scale_.front() * dt_ / state_.momentum_quantum;
   info_.cells = state_.grid.cells();
-  for (Kind kind : state_.particles.kind) (kind == Kind::fluid ? info_.fluid_particles : info_.wall_particles)++;
-  info_.particle_mass = state_.size() ? state_.particles.mass[0] : 0.0;
+  count_particles(over_ranks);
   if (scene.terrain.enabled) {
-    atmosphere_.walls = ConveyedWalls<Dim, Number>(scene, *initial);
+    atmosphere_.walls = ConveyedWalls<Dim, Number>(scene, *initial, total, over_ranks);
     // The same formula as during the run, so a roundtrip ends on the same bits.
     atmosphere_.walls.place(state_, 0.0, FlowRamp{}, 0, dt_);
   }
-  set_up_dissipation(scene);
-  const std::vector<double> hydrostatic_by_id = std::move(initial->hydrostatic_pressure);
-  const std::vector<double> entropy_by_id = std::move(initial->entropy);
+  set_up_dissipation(scene, total);
+  auto& damping = atmosphere_.reversible_damping;
+  forces_.slabs.carry_buffers(&damping.buffers_x(), &damping.buffers_z());
+  const std::vector<std::uint32_t> generated_ids = std::move(initial->id);
+  const GeneratedValues hydrostatic_by_id{&generated_ids, std::move(initial->hydrostatic_pressure)};
+  const GeneratedValues entropy_by_id{&generated_ids, std::move(initial->entropy)};
   initial.reset();
   state_.allocate_buffers();
 
   // Per-particle constants from the initial SPH density on the lattice.
-  state_.sort_by_cell();
-  forces_.density(state_);
+  auto density_again = [&](LatticeState<Dim, Number>& state) { forces_.density_at_positions(state, failure_, 0); };
+  density_again(state_);
   if (scene.density_matching_sweeps > 0) {
-    info_.setup_steps.push_back(match_profile_density(state_, forces_, scene, scene.density_matching_sweeps));
+    info_.setup_steps.push_back(match_profile_density(state_, density_again, scene, scene.density_matching_sweeps));
   }
   assign_eos_constants(scene, forces_, state_, hydrostatic_by_id, entropy_by_id);
-  if (scene.terrain.enabled) atmosphere_.walls.calibrate(state_, scene.spacing);
+  if (scene.terrain.enabled) atmosphere_.walls.calibrate(state_, scene.spacing, over_ranks);
   if (scene.density_method == DensityMethod::continuity) {
     // From here on the summation density at t = 0 is the state's start value.
     state_.continuity = true;
@@ -73,13 +99,12 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
                           "advanced by half a drift's worth before and after each drift in integer counts, so the step "
                           "stays reversible; it is not a function of the positions, so no Hamiltonian is conserved exactly");
   }
-  choose_rank_layout();
   compute_forces();
   if (scene.relaxation_steps > 0 && start == EngineStart::fresh) relax(scene.relaxation_steps, scene.relaxation_damping);
-  if (scene.wave_mode.enabled) info_.setup_steps.push_back(excite_wave_mode(state_, scene));
+  if (scene.wave_mode.enabled) agreed([&] { info_.setup_steps.push_back(excite_wave_mode(state_, scene)); });
   if (scene.terrain.enabled) info_.terms.push_back(describe_terrain(scene.terrain, name_of(scene.terrain.shape)));
   if (scene.has_flow()) {
-    info_.terms.push_back(start_flow(state_, scene));
+    agreed([&] { info_.terms.push_back(start_flow(state_, scene)); });
     atmosphere_.flow = scene.background_flow();
     atmosphere_.ramp = FlowRamp{scene.flow_ramp_time};
     atmosphere_.walls_moving = scene.terrain.enabled;
@@ -87,7 +112,7 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
   atmosphere_.positions_step = 0;
   // The floor: 1e-6 M c^2, about the internal energy of a 0.1% compression
   // of all the fluid; it matters only for scenes that start almost without energy.
-  energy_floor_ = 1e-6 * fluid_mass_of(state_) * scene.signal_speed() * scene.signal_speed();
+  energy_floor_ = 1e-6 * fluid_mass_of(state_, split()) * scene.signal_speed() * scene.signal_speed();
   energy_watch_.tolerance = scene.energy_tolerance;
   energy_watch_.every = scene.energy_check_every;
   energy_watch_.dissipative = scene.viscosity > 0 || scene.particle_scale_damping > 0;
@@ -95,22 +120,34 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
 }
 
 template <int Dim, class Number>
-void Simulation<Dim, Number>::choose_rank_layout() {
+void Simulation<Dim, Number>::choose_rank_layout(const Scene& scene) {
   if (!ranks::distributed()) return;
   // The terms that read their neighbours' momenta in a fixed order, and the
   // continuity density, run on the whole state on every rank.
   std::string whole_because;
   if (!Slabs<Dim, Number>::supported) whole_because = "this lattice width runs on one rank only";
-  else if (viscosity_.enabled()) whole_because = "the pair viscosity goes through its pairs in one order";
-  else if (particle_scale_damping_.enabled()) whole_because = "the particle-scale damping sweeps its cells in one order";
-  else if (state_.continuity) whole_because = "the continuity density reads the neighbours' momenta";
+  else if (scene.viscosity > 0) whole_because = "the pair viscosity goes through its pairs in one order";
+  else if (scene.particle_scale_damping > 0) whole_because = "the particle-scale damping sweeps its cells in one order";
+  else if (scene.density_method == DensityMethod::continuity) whole_because = "the continuity density reads the neighbours' momenta";
   else if (!Slabs<Dim, Number>::fits(state_, ranks::count())) {
     whole_because = "fewer cell layers along the last axis (" + std::to_string(state_.grid.count[Dim - 1]) + ") than ranks";
   }
   split_capable_ = whole_because.empty();
   info_.rank_layout = split_capable_ ? "slabs" : "replicated: " + whole_because;
-  auto& damping = atmosphere_.reversible_damping;
-  forces_.slabs.carry_buffers(&damping.buffers_x(), &damping.buffers_z());
+}
+
+template <int Dim, class Number>
+void Simulation<Dim, Number>::count_particles(bool over_ranks) {
+  std::int64_t counts[2] = {0, 0}; // fluid, wall
+  for (Kind kind : state_.particles.kind) counts[kind == Kind::fluid ? 0 : 1]++;
+  if (over_ranks) ranks::sum(counts, 2);
+  info_.fluid_particles = counts[0];
+  info_.wall_particles = counts[1];
+  // The mass of particle 0 (the first generated), wherever it is.
+  const bool first_here = state_.size() > 0 && state_.particles.id[0] == 0;
+  double mass = first_here ? state_.particles.mass[0] : -1.0;
+  if (over_ranks) mass = ranks::largest(mass);
+  info_.particle_mass = mass >= 0 ? mass : 0.0;
 }
 
 template <int Dim, class Number>
@@ -187,19 +224,19 @@ DissipationReport Simulation<Dim, Number>::dissipation_over_ranks(const Dissipat
 }
 
 template <int Dim, class Number>
-void Simulation<Dim, Number>::set_up_dissipation(const Scene& scene) {
+void Simulation<Dim, Number>::set_up_dissipation(const Scene& scene, std::size_t particles) {
   atmosphere_.sponge = scene.sponge;
   atmosphere_.lateral_zones = scene.lateral_zones;
   // The floating references have no lattice to keep bits of: their damping is the irreversible one.
   const bool reversible_damping = (scene.sponge.enabled ? scene.sponge.reversible : scene.lateral_zones.reversible);
   if ((scene.sponge.enabled || scene.lateral_zones.enabled) && reversible_damping && Traits::is_lattice) {
-    atmosphere_.reversible_damping = ReversibleDamping<Dim, Number>(scene.sponge, scene.lateral_zones, state_, dt_);
+    atmosphere_.reversible_damping = ReversibleDamping<Dim, Number>(scene.sponge, scene.lateral_zones, state_, dt_, particles);
   }
   if (scene.viscosity > 0) {
     if (!Traits::is_lattice || Dim != 2) throw InputError("sph.viscosity: needs a 2D scene on a lattice width");
     viscosity_ = PairViscosity<Dim, Number>(scene.viscosity, scene.kernel, scene.support_radius(), scene.signal_speed(),
                                             math::whole_power(scene.spacing, Dim), dt_);
-    atmosphere_.reversible_damping.hold_buffers(state_.size());
+    atmosphere_.reversible_damping.hold_buffers(particles);
     info_.terms.push_back(viscosity_.describe());
   }
   if (scene.particle_scale_damping > 0) {
@@ -207,7 +244,7 @@ void Simulation<Dim, Number>::set_up_dissipation(const Scene& scene) {
     particle_scale_damping_ = ParticleScaleDamping<Dim, Number>(
         scene.particle_scale_damping, scene.particle_scale_order, scene.particle_scale_radius * scene.spacing,
         scene.particle_scale_interval, dt_);
-    atmosphere_.reversible_damping.hold_buffers(state_.size());
+    atmosphere_.reversible_damping.hold_buffers(particles);
     info_.terms.push_back(particle_scale_damping_.describe());
   }
   if (atmosphere_.reversible_damping.enabled()) {
@@ -223,12 +260,12 @@ void Simulation<Dim, Number>::relax(long long steps, double damping) {
   // The relaxed state at t = 0 does not depend on the particle-scale
   // damping, so a run with it starts where the run without it does.
   relaxing_ = true;
-  if (split_capable_) split_state();
+  if (split_capable_ && !split()) split_state();
   for (long long n = 0; n < steps; ++n) {
     step();
     damp_momenta(state_, damping);
   }
-  gather_everywhere();
+  ensure_forces();
   relaxing_ = false;
   std::ostringstream text;
   text << "relaxation: " << steps << " damped steps (damping " << damping << " per step), max speed left "

@@ -103,37 +103,13 @@ public:
   // Whether the state can be split over `ranks` ranks: at least one layer a rank.
   static bool fits(const State& state, int ranks) { return state.grid.count[Dim - 1] >= ranks; }
 
-  // Whole (every rank holds every particle, the same bits) to split: each
-  // rank keeps the particles of its layers, in slot order, with their
-  // impulses when those are valid. At the first split the layers are
-  // divided so the ranks test about equal numbers of candidate pairs (the
-  // pair loops are most of a step), or hold equal numbers of particles
-  // when the state is not sorted at its positions; the division is kept
-  // for the run. It changes no bit, only who does the work.
+  // Whole (every rank holds every particle, the same bits, after a gather
+  // onto every rank) to split again: each rank keeps the particles of its
+  // layers (the division of start_split), in slot order, with their
+  // impulses when those are valid. It changes no bit, only who holds what.
   void split_state(State& state, Impulses impulses, long long& damped_steps) {
-    const int rank = ranks::rank(), count = ranks::count();
-    const std::int64_t layers = state.grid.count[Dim - 1];
-    if (bounds_.empty()) {
-      // Sorted at these positions: the impulses are valid only after a
-      // force evaluation, which sorts, and no drift since.
-      const bool sorted = state.impulses_valid;
-      const std::int64_t per_layer = state.grid.cells_per_layer();
-      std::vector<std::int64_t> before(static_cast<std::size_t>(layers) + 1, 0);
-      if (sorted) {
-        for (std::int64_t cell = 0; cell < layers * per_layer; ++cell) {
-          before[static_cast<std::size_t>(cell / per_layer) + 1] += state.grid.pair_candidates_of(cell) + 1;
-        }
-      } else {
-        for (std::size_t a = 0; a < state.size(); ++a) before[static_cast<std::size_t>(layer_of(state, a)) + 1]++;
-      }
-      for (std::int64_t layer = 0; layer < layers; ++layer) before[layer + 1] += before[layer];
-      CellGrid<Dim>::balanced_layers(0, layers, count, [&](std::int64_t layer) { return before[layer]; }, bounds_);
-    }
-    first_layer_ = bounds_[rank];
-    end_layer_ = bounds_[rank + 1];
-    const bool periodic = state.geometry.periodic[Dim - 1];
-    below_ = first_layer_ > 0 ? rank - 1 : (periodic ? count - 1 : -1);
-    above_ = end_layer_ < layers ? rank + 1 : (periodic ? 0 : -1);
+    if (bounds_.empty()) throw std::logic_error("rank exchange: a split without the division of the setup");
+    take_layers(state);
     keep_.resize(state.size());
     for (std::size_t a = 0; a < state.size(); ++a) {
       const std::int64_t layer = layer_of(state, a);
@@ -142,45 +118,75 @@ public:
     }
     compact(state, state.impulses_valid ? &impulses : nullptr);
     if (!ranks::root()) damped_steps = 0;
-    state.ownership = {true, first_layer_, end_layer_};
-    ghost_first_ = ghost_end_ = 0;
-    ranks::set_state_split(true);
+    mark_split(state);
+  }
+
+  // A state built split (each rank generated the particles of its layers,
+  // `bounds` being the ranks' first layers and the layer count last).
+  void start_split(State& state, std::vector<std::int64_t> bounds) {
+    bounds_ = std::move(bounds);
+    take_layers(state);
+    mark_split(state);
   }
 
   // Split to whole, on every rank or on rank 0 alone: the rank that
   // receives gets every particle, in id order, with its impulses when they
   // are valid (returned, laid out for the whole state), its buffers and the
   // sum of the ranks' damped particle-steps. On rank 0 alone, the other
-  // ranks keep their slabs as they are, and `split_again` gives rank 0 its
-  // own slab and damped steps back.
+  // ranks keep their slabs as they are and send them in pieces, which rank
+  // 0 places as they come, and `split_again` gives rank 0 its own slab and
+  // damped steps back.
   Impulses gather_state(State& state, Impulses impulses, long long& damped_steps, std::size_t total, bool every_rank) {
     drop_ghosts(state, impulses);
     const bool with_impulses = state.impulses_valid;
-    out_.clear();
-    slab_detail::Writer writer{out_};
-    for (std::size_t a = 0; a < state.size(); ++a) {
-      pack_whole(writer, state, a);
-      if (with_impulses) {
-        for (int axis = 0; axis < Dim; ++axis) writer.put(impulses[axis][a]);
-      }
-    }
-    if (every_rank) ranks::gather_all_bytes(out_.data(), out_.size(), received_);
-    else ranks::gather_bytes_to_root(out_.data(), out_.size(), received_);
     const std::vector<std::int64_t> damped = ranks::gather_all(damped_steps);
-    if (!every_rank && !ranks::root()) return impulses;
+    auto pack = [&](std::size_t first, std::size_t end) {
+      out_.clear();
+      out_.reserve((end - first) * (whole_record_bytes(state) + (with_impulses ? Dim * sizeof(Number) : 0)));
+      slab_detail::Writer writer{out_};
+      for (std::size_t a = first; a < end; ++a) {
+        pack_whole(writer, state, a);
+        if (with_impulses) {
+          for (int axis = 0; axis < Dim; ++axis) writer.put(impulses[axis][a]);
+        }
+      }
+    };
+    if (!every_rank && !ranks::root()) {
+      for (std::size_t first = 0; first < state.size(); first += piece_particles) {
+        pack(first, std::min(state.size(), first + piece_particles));
+        ranks::send_to_root(out_.data(), out_.size());
+      }
+      ranks::send_to_root(nullptr, 0); // the end of this rank's pieces
+      return impulses;
+    }
+    pack(0, state.size()); // this rank's own, before the whole state overwrites them
+    if (every_rank) ranks::gather_all_bytes(out_.data(), out_.size(), received_);
+    else std::swap(out_, received_);
     own_damped_steps_ = damped_steps;
     resize(state, total);
+    state.reserve_buffers(total, true); // the impulses travel in the messages
     Impulses whole{};
     Number* base = reinterpret_cast<Number*>(state.impulse_storage.get());
     for (int axis = 0; axis < Dim; ++axis) whole[axis] = base + axis * total;
-    slab_detail::Reader reader{received_.data(), received_.data() + received_.size()};
     std::size_t placed = 0;
-    while (!reader.done()) {
-      const std::size_t slot = unpack_whole(reader, state, [&](std::uint32_t id) { return static_cast<std::size_t>(id); });
-      if (with_impulses) {
-        for (int axis = 0; axis < Dim; ++axis) whole[axis][slot] = reader.get<Number>();
+    auto place = [&](const std::vector<std::byte>& bytes) {
+      slab_detail::Reader reader{bytes.data(), bytes.data() + bytes.size()};
+      while (!reader.done()) {
+        const std::size_t slot = unpack_whole(reader, state, [&](std::uint32_t id) {
+          if (id >= total) throw std::logic_error("rank exchange: a particle id beyond the whole state");
+          return static_cast<std::size_t>(id);
+        });
+        if (with_impulses) {
+          for (int axis = 0; axis < Dim; ++axis) whole[axis][slot] = reader.get<Number>();
+        }
+        ++placed;
       }
-      ++placed;
+    };
+    place(received_);
+    if (!every_rank) {
+      for (int from = 1; from < ranks::count(); ++from) {
+        for (ranks::receive_from(from, received_); !received_.empty(); ranks::receive_from(from, received_)) place(received_);
+      }
     }
     if (placed != total) throw std::logic_error("rank exchange: the ranks' particles do not make the whole state");
     damped_steps = 0;
@@ -260,6 +266,7 @@ public:
     slab_detail::Reader reader{received_.data(), received_.data() + received_.size()};
     while (!reader.done()) unpack_ghost(reader, state);
     ghost_end_ = state.size();
+    state.reserve_buffers(state.size()); // the impulses are about to be recomputed
   }
 
   // After the sort: where the ghosts and this rank's lowest layer stand.
@@ -330,7 +337,9 @@ public:
     ghost_first_ = ghost_end_ = 0;
     for_each_array(state, [&](auto& values) { values.erase(values.begin() + first, values.begin() + end); });
     if (first == 0) {
-      for (int axis = 0; axis < Dim; ++axis) impulses[axis] += end;
+      for (int axis = 0; axis < Dim; ++axis) {
+        if (impulses[axis]) impulses[axis] += end;
+      }
     }
   }
 
@@ -342,6 +351,31 @@ public:
 
 private:
   static constexpr std::uint8_t stay = 0, up = 1, down = 2;
+  // The particles of one piece of a gather to rank 0 (a few MB).
+  static constexpr std::size_t piece_particles = std::size_t(1) << 16;
+
+  // The bytes of pack_whole's record without the dissipation buffers.
+  static std::size_t whole_record_bytes(const State& state) {
+    const auto& particles = state.particles;
+    return sizeof(std::uint32_t) + sizeof(Kind) + 2 * Dim * sizeof(Number) + (particles.mass.uniform() ? 0 : sizeof(double)) +
+           (particles.eos_constant.uniform() ? 0 : sizeof(double)) + sizeof(std::int64_t);
+  }
+
+  // This rank's layers and neighbours from bounds_.
+  void take_layers(const State& state) {
+    const int rank = ranks::rank(), count = ranks::count();
+    const std::int64_t layers = state.grid.count[Dim - 1];
+    first_layer_ = bounds_[rank];
+    end_layer_ = bounds_[rank + 1];
+    const bool periodic = state.geometry.periodic[Dim - 1];
+    below_ = first_layer_ > 0 ? rank - 1 : (periodic ? count - 1 : -1);
+    above_ = end_layer_ < layers ? rank + 1 : (periodic ? 0 : -1);
+  }
+  void mark_split(State& state) {
+    state.ownership = {true, first_layer_, end_layer_};
+    ghost_first_ = ghost_end_ = 0;
+    ranks::set_state_split(true);
+  }
 
   static std::int64_t layer_of(const State& state, std::size_t a) {
     return state.grid.index_along(Dim - 1, state.particles.position[Dim - 1][a]);

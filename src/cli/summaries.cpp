@@ -27,10 +27,12 @@ void add_rank_json(JsonObject& json, const RunContext& context, const std::vecto
   const double communication = ranks::largest(ranks::communication_seconds());
   const double step_communication = ranks::largest(context.step_communication_seconds);
   const double memory = ranks::largest(static_cast<double>(peak_rss_bytes()));
+  const double least_memory = -ranks::largest(-static_cast<double>(peak_rss_bytes()));
   std::int64_t migrations[2] = {engine.rank_load().migrated, engine.rank_load().migrated_across_seam};
   ranks::sum(migrations, 2);
   json.add("rank_layout", engine.info().rank_layout)
       .add("peak_rss_bytes_max", static_cast<long long>(memory))
+      .add("peak_rss_bytes_min", static_cast<long long>(least_memory))
       .add("rank_migrations", static_cast<long long>(migrations[0]))
       .add("rank_migrations_across_seam", static_cast<long long>(migrations[1]))
       .add("rank_particles_min", static_cast<long long>(*std::min_element(particles.begin(), particles.end())))

@@ -4,10 +4,13 @@
 
 #include "revsph/forces.hpp"
 #include "revsph/lattice_state.hpp"
+#include "revsph/ranks.hpp"
 #include "revsph/scene.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <numeric>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -21,27 +24,42 @@ namespace revsph {
 // which the relaxation takes). Each sweep divides a gas mass by its density
 // error (a Richardson step for rho = W m) and the walls' masses by the gas's
 // mean error, so the gas beside the walls keeps a smooth density. Returns
-// the line `info` prints.
-template <int Dim, class Number>
-std::string match_profile_density(LatticeState<Dim, Number>& state, const Forces<Dim, Number>& forces,
-                                  const Scene& scene, long long sweeps) {
+// the line `info` prints. `density_again(state)` recomputes the density at
+// the positions (on a split state with the ghosts: every rank calls it).
+// The gas's mean error is summed slot by slot, this rank's after the lower
+// ranks' (ranks::sum_in_rank_order): slabs of whole layers sorted by cell
+// are the sorted whole state, cut, so any rank count sums in the order one
+// rank does.
+template <int Dim, class Number, class DensityAgain>
+std::string match_profile_density(LatticeState<Dim, Number>& state, DensityAgain&& density_again, const Scene& scene,
+                                  long long sweeps) {
   auto& particles = state.particles;
   const std::size_t count = state.size();
-  std::vector<double> mass(count);
+  std::vector<double> mass(count), ratios;
+  ratios.reserve(count);
   for (std::size_t a = 0; a < count; ++a) mass[a] = particles.mass[a];
+  const bool over_ranks = state.ownership.split;
   double first = 0, last = 0;
   for (long long sweep = 0;; ++sweep) {
-    double worst = 0, sum = 0, gas = 0;
+    double worst = 0;
+    std::int64_t gas = 0;
+    ratios.clear();
     for (std::size_t a = 0; a < count; ++a) {
       if (particles.kind[a] != Kind::fluid) continue;
       const double rho = state.density_of(a);
       const double ratio = rho / scene.atmosphere_density(state.real_coordinate(a, Dim - 1));
       worst = std::max(worst, std::fabs(ratio - 1.0));
-      sum += ratio;
+      ratios.push_back(ratio);
       gas += 1;
       mass[a] /= ratio;
     }
-    const double mean_ratio = gas > 0 ? sum / gas : 1.0;
+    const double sum = over_ranks ? ranks::sum_in_rank_order(ratios.data(), ratios.size())
+                                  : std::accumulate(ratios.begin(), ratios.end(), 0.0);
+    if (over_ranks) {
+      ranks::sum(&gas, 1);
+      worst = ranks::largest(worst);
+    }
+    const double mean_ratio = gas > 0 ? sum / static_cast<double>(gas) : 1.0;
     for (std::size_t a = 0; a < count; ++a) {
       if (particles.kind[a] != Kind::fluid) mass[a] /= mean_ratio;
     }
@@ -49,7 +67,7 @@ std::string match_profile_density(LatticeState<Dim, Number>& state, const Forces
     last = worst;
     if (sweep == sweeps) break;
     particles.mass.assign(mass);
-    forces.density(state);
+    density_again(state);
   }
   std::ostringstream text;
   text << "density matching: " << sweeps << " sweeps of the masses, max |rho/rho(z) - 1| from " << first << " to " << last;

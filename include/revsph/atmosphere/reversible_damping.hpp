@@ -47,9 +47,9 @@ class ReversibleDamping {
 public:
   ReversibleDamping() = default;
   // The tables for `sponge` and `zones` (either may be disabled) on the
-  // state's lattice, and empty buffers for every particle (by id: a buffer
-  // stays with its particle through sorts).
-  ReversibleDamping(const Sponge& sponge, const LateralZones& zones, const State& state, double dt) {
+  // state's lattice, and empty buffers for each of the scene's `particles`
+  // (by id: a buffer stays with its particle through sorts).
+  ReversibleDamping(const Sponge& sponge, const LateralZones& zones, const State& state, double dt, std::size_t particles) {
     if (!sponge.enabled && !zones.enabled) return;
     enabled_ = true;
     // dz: the power of two of lattice units nearest to 1 m (at least 1).
@@ -81,9 +81,9 @@ public:
       // is written for a rising n).
       for (std::size_t k = 1; k < entries; ++k) numerator_x_[k] = std::max(numerator_x_[k], numerator_x_[k - 1]);
     }
-    buffer_x_.resize(state.size());
-    buffer_z_.resize(state.size());
-    done_.resize(state.size());
+    buffer_x_.resize(particles);
+    buffer_z_.resize(particles);
+    done_.resize(particles);
   }
 
   bool enabled() const { return enabled_; }
