@@ -96,7 +96,7 @@ done
 
 # Memory: a split run generates its slab's particles only, so the rank
 # that does not write the output peaks well below one rank holding the
-# whole state (1M particles: about 74 MB against 100 MB, 20 MB of it the
+# whole state (1M particles: about 75 MB against 95 MB, 21 MB of it the
 # program and MPI). The control: the continuity density, replicated,
 # holds the whole state on every rank and does not.
 big_box=("$cases/perturbed_box.toml" --set particles.spacing=0.0009765625 --steps 2)
