@@ -44,9 +44,11 @@ vortex=("$cases/taylor_green.toml" --set particles.spacing=0.04 --steps 300)
 dam=("$cases/dam_break_coarse.toml" --steps 150)
 dam_viscous=("$cases/dam_break_coarse.toml" --set sph.viscosity=0.05 --steps 100)
 dam_continuity=("$cases/dam_break_coarse.toml" --set sph.density=\"continuity\" --steps 100)
+# (50 density matching sweeps, not 1 000: each sweep is several messages
+# between the ranks, slow on oversubscribed cores.)
 trex=("$cases/trex_reversible.toml" --set "domain.size=[40000.0, 26000.0]" --set particles.spacing=1000.0
       --set terrain.crest=20000.0 --set terrain.half_width=4000.0 --set initial.relaxation_steps=200
-      --set lattice.position_resolution=1e-7)
+      --set initial.density_matching_sweeps=50 --set lattice.position_resolution=1e-7)
 trex_steps=(--steps 40)
 # The sponge's channel with the particle-scale damping every 3rd step: both
 # buffered dampings, on every rank the same.
