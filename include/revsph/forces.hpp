@@ -113,30 +113,6 @@ public:
     }
   }
 
-  // Sort (unless `sorted`) and the summation density, the ghosts' shares
-  // summed into their owners and the owners' counts copied to the ghosts.
-  void sort_and_density(State& state, bool sorted, FailureSlot& failure, long long step) {
-    constexpr bool splittable = Slabs<Dim, Number>::supported;
-    const bool split = splittable && state.ownership.split;
-    if (!sorted) {
-      if constexpr (splittable) {
-        if (split) slabs.exchange(state, impulse_, failure, step);
-      }
-      state.sort_by_cell();
-      if constexpr (splittable) {
-        if (split) slabs.locate(state);
-      }
-    }
-    density(state);
-    if constexpr (splittable) {
-      if (split) {
-        slabs.sum_into_owners(state, std::array{state.density_count.data()}, failure, "lattice overflow in the density count");
-        failure.raise_if_failed(step);
-        slabs.copy_to_ghosts(state.density_count.data());
-      }
-    }
-  }
-
   // The counts of `density` on this rank's pairs, summed over the ranks of a whole state.
   void density(State& state) const {
     if (state.continuity) return;
@@ -169,6 +145,30 @@ public:
 private:
   double* pressure_factor_ = nullptr;  // P / rho^2, in the state's pressure storage
   std::array<Number*, Dim> impulse_{}; // in the state's impulse storage
+
+  // Sort (unless `sorted`) and the summation density, the ghosts' shares
+  // summed into their owners and the owners' counts copied to the ghosts.
+  void sort_and_density(State& state, bool sorted, FailureSlot& failure, long long step) {
+    constexpr bool splittable = Slabs<Dim, Number>::supported;
+    const bool split = splittable && state.ownership.split;
+    if (!sorted) {
+      if constexpr (splittable) {
+        if (split) slabs.exchange(state, impulse_, failure, step);
+      }
+      state.sort_by_cell();
+      if constexpr (splittable) {
+        if (split) slabs.locate(state);
+      }
+    }
+    density(state);
+    if constexpr (splittable) {
+      if (split) {
+        slabs.sum_into_owners(state, std::array{state.density_count.data()}, failure, "lattice overflow in the density count");
+        failure.raise_if_failed(step);
+        slabs.copy_to_ghosts(state.density_count.data());
+      }
+    }
+  }
 
   // P / rho^2 per particle. With several ranks holding the whole state
   // each computes its share of the slots and the shares are copied to all:

@@ -101,11 +101,9 @@ public:
   }
   // Rank 0 alone keeps the reference of a split state.
   void save_reference() override {
-    read_on_root(false, [&] {
-      reference_.save(live_view());
-      return true;
-    });
-    if (ranks::distributed() && !ranks::root() && split()) reference_ = ReferenceState<Dim, Number>{};
+    const WholeStateOnRoot hold(*this);
+    if (gathered_to_root_ && !ranks::root()) reference_ = ReferenceState<Dim, Number>{};
+    else reference_.save(live_view());
   }
   CompareReport compare_to_reference() override {
     const bool collective = whole_held_ == 0 && split();
@@ -131,9 +129,11 @@ private:
   void require_slabs(const char* read) const {
     if (gathered_to_root_) throw std::logic_error(std::string(read) + " while the whole state is held on rank 0");
   }
-  // The whole state on every rank (collective on a split state), with its
-  // forces, until the next advance() splits it again.
-  void gather_everywhere();
+  // A split state gathered, with its forces, onto every rank (until the
+  // next advance() splits it again) or onto rank 0 alone (until
+  // release_whole); collective. Whether the state was split. The forces
+  // are computed in any case.
+  bool gather_split(bool every_rank);
   // `read()` of the whole state. Not held and split: collective, read on
   // rank 0 and copied to every rank (the plain value types; others get
   // `otherwise` and copy what they need). Held or not split: local.

@@ -158,30 +158,24 @@ void Simulation<Dim, Number>::split_state() {
 }
 
 template <int Dim, class Number>
-void Simulation<Dim, Number>::gather_everywhere() {
-  if constexpr (Slabs<Dim, Number>::supported) {
-    if (split()) {
-      const std::size_t total = static_cast<std::size_t>(info_.fluid_particles + info_.wall_particles);
-      forces_.impulse_arrays() = forces_.slabs.gather_state(state_, forces_.impulse_arrays(),
-                                                            atmosphere_.reversible_damping.damped_steps(), total, true);
-      max_speed_seen_ = ranks::largest(max_speed_seen_);
-    }
-  }
-  ensure_forces();
-}
-
-template <int Dim, class Number>
-void Simulation<Dim, Number>::hold_whole_on_root() {
-  if (whole_held_++ > 0) return;
+bool Simulation<Dim, Number>::gather_split(bool every_rank) {
   ensure_forces(); // collective on a split state: before the gather, so the impulses travel with it
   if constexpr (Slabs<Dim, Number>::supported) {
     if (split()) {
       const std::size_t total = static_cast<std::size_t>(info_.fluid_particles + info_.wall_particles);
       forces_.impulse_arrays() = forces_.slabs.gather_state(state_, forces_.impulse_arrays(),
-                                                            atmosphere_.reversible_damping.damped_steps(), total, false);
-      gathered_to_root_ = true;
+                                                            atmosphere_.reversible_damping.damped_steps(), total, every_rank);
+      max_speed_seen_ = ranks::largest(max_speed_seen_);
+      return true;
     }
   }
+  return false;
+}
+
+template <int Dim, class Number>
+void Simulation<Dim, Number>::hold_whole_on_root() {
+  if (whole_held_++ > 0) return;
+  gathered_to_root_ = gather_split(false);
 }
 
 template <int Dim, class Number>
@@ -280,7 +274,7 @@ void Simulation<Dim, Number>::relax(long long steps, double damping) {
 
 template <int Dim, class Number>
 StateRecord Simulation<Dim, Number>::export_state() {
-  if (whole_held_ == 0) gather_everywhere();
+  if (whole_held_ == 0) gather_split(true);
   StateRecord record;
   record.width = info_.lattice.width;
   record.quanta = info_.lattice.quanta;
@@ -297,7 +291,7 @@ StateRecord Simulation<Dim, Number>::export_state() {
 
 template <int Dim, class Number>
 void Simulation<Dim, Number>::import_state(const StateRecord& record) {
-  gather_everywhere();
+  gather_split(true);
   import_particles(state_, info_.lattice, record);
   import_calibration(record);
   atmosphere_.reversible_damping.import_buffers(record);
@@ -316,7 +310,7 @@ void Simulation<Dim, Number>::import_state(const StateRecord& record) {
 template <int Dim, class Number>
 LatticeArrays Simulation<Dim, Number>::lattice_arrays() {
   using Traits = NumberTraits<Number>;
-  gather_everywhere();
+  gather_split(true);
   LatticeArrays arrays;
   auto& particles = state_.particles;
   arrays.width = info_.lattice.width;
@@ -339,7 +333,7 @@ template <int Dim, class Number>
 void Simulation<Dim, Number>::perturb_position(std::size_t id, int axis, long long units) {
   using Traits = NumberTraits<Number>;
   if (axis < 0 || axis >= Dim) throw InputError("perturb: axis " + std::to_string(axis) + " of a " + std::to_string(Dim) + "D scene");
-  gather_everywhere();
+  gather_split(true);
   const auto slot_of = state_.slots_by_id();
   if (id >= slot_of.size()) throw InputError("perturb: no particle " + std::to_string(id) + " (" + std::to_string(slot_of.size()) + " particles)");
   Number& q = state_.particles.position[axis][slot_of[id]];
