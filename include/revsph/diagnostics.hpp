@@ -202,21 +202,20 @@ std::pair<Vector3, Vector3> fluid_bounds_of(const LatticeState<Dim, Number>& sta
 }
 
 // The live state as an id-ordered view (state_views.hpp), with the
-// dissipation buffers it carries (empty vectors when it has none). The
-// id -> slot table it reads is valid until the next force evaluation.
+// dissipation buffers it carries. The id -> slot table it reads is valid
+// until the next force evaluation.
 template <int Dim, class Number>
 struct LatticeView {
   const LatticeState<Dim, Number>& state;
   std::span<const std::uint32_t> slot;
-  const std::vector<InformationBuffer>& x_buffers;
-  const std::vector<InformationBuffer>& z_buffers;
 
   std::size_t size() const { return slot.size(); }
   static constexpr int dimension() { return Dim; }
   const Number& position(int axis, std::size_t id) const { return state.particles.position[axis][slot[id]]; }
   const Number& momentum(int axis, std::size_t id) const { return state.particles.momentum[axis][slot[id]]; }
-  const std::vector<InformationBuffer>& buffers_x() const { return x_buffers; }
-  const std::vector<InformationBuffer>& buffers_z() const { return z_buffers; }
+  bool buffered() const { return state.buffered; }
+  const InformationBuffer& buffer_x(std::size_t id) const { return state.buffer_x[slot[id]]; }
+  const InformationBuffer& buffer_z(std::size_t id) const { return state.buffer_z[slot[id]]; }
 };
 
 // The live state as the parts of the state hash (state_hash_of_parts), in
@@ -248,9 +247,8 @@ struct LiveParts {
 };
 
 template <int Dim, class Number>
-LatticeView<Dim, Number> view_of(LatticeState<Dim, Number>& state, const std::vector<InformationBuffer>& x_buffers,
-                                 const std::vector<InformationBuffer>& z_buffers) {
-  return {state, state.slots_by_id(), x_buffers, z_buffers};
+LatticeView<Dim, Number> view_of(LatticeState<Dim, Number>& state) {
+  return {state, state.slots_by_id()};
 }
 
 // Positions, momenta and buffers in id order: the start a roundtrip
@@ -270,16 +268,25 @@ struct ReferenceState {
         momenta[axis][id] = view.momentum(axis, id);
       }
     }
-    x_buffers = view.buffers_x();
-    z_buffers = view.buffers_z();
+    x_buffers.clear();
+    z_buffers.clear();
+    if (view.buffered()) {
+      x_buffers.reserve(view.size());
+      z_buffers.reserve(view.size());
+      for (std::size_t id = 0; id < view.size(); ++id) {
+        x_buffers.push_back(view.buffer_x(id));
+        z_buffers.push_back(view.buffer_z(id));
+      }
+    }
   }
 
   std::size_t size() const { return positions[0].size(); }
   static constexpr int dimension() { return Dim; }
   const Number& position(int axis, std::size_t id) const { return positions[axis][id]; }
   const Number& momentum(int axis, std::size_t id) const { return momenta[axis][id]; }
-  const std::vector<InformationBuffer>& buffers_x() const { return x_buffers; }
-  const std::vector<InformationBuffer>& buffers_z() const { return z_buffers; }
+  bool buffered() const { return !x_buffers.empty(); }
+  const InformationBuffer& buffer_x(std::size_t id) const { return x_buffers[id]; }
+  const InformationBuffer& buffer_z(std::size_t id) const { return z_buffers[id]; }
 };
 
 // The live state against a saved one (compare_states), periodic positions

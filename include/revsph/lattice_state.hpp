@@ -5,6 +5,7 @@
 #pragma once
 
 #include "revsph/cells.hpp"
+#include "revsph/information_buffer.hpp"
 #include "revsph/lattice.hpp"
 #include "revsph/neighbour_loop.hpp"
 #include "revsph/particles.hpp"
@@ -41,6 +42,12 @@ struct LatticeState {
   // (set once to the summation density at t = 0, then advanced).
   std::vector<std::int64_t> density_count;
   bool continuity = false;
+  // The dissipation buffers of the particles, by slot: the x component's
+  // and the last axis's (information_buffer.hpp). State, like q and p: they
+  // move with their particles in every sort and go with them to another
+  // rank. Empty unless a buffered (reversible) dissipation term is in use.
+  bool buffered = false;
+  std::vector<InformationBuffer> buffer_x, buffer_z;
 
   // Two per-particle buffers shared by phases that never overlap. The
   // pressure factors live only from the pressure to the impulses of one
@@ -64,6 +71,13 @@ struct LatticeState {
   void allocate_buffers() {
     density_count.resize(size());
     allocate_storage(size());
+  }
+  // Empty dissipation buffers for every particle (from now on every resize
+  // of the state resizes them too).
+  void hold_dissipation_buffers() {
+    buffered = true;
+    buffer_x.resize(size());
+    buffer_z.resize(size());
   }
   // Room in the scratch storage for `count` slots (a split state's
   // particles and ghosts, with a quarter more when it grows, so a slab that
@@ -135,6 +149,10 @@ struct LatticeState {
     }
     particles.permute(order, impulse_storage.get());
     if (continuity) ParticleSet<Dim, Number>::reorder(density_count, order, impulse_storage.get());
+    if (buffered) {
+      reorder_buffers(buffer_x, order);
+      reorder_buffers(buffer_z, order);
+    }
     if (ownership.split) grid.plan_layers(omp_get_max_threads(), ownership.first_layer, ownership.end_layer);
     else grid.plan_slabs(omp_get_max_threads(), ranks::rank(), ranks::count());
   }
@@ -149,6 +167,15 @@ struct LatticeState {
   }
 
 private:
+  // A buffer array by `order` (new slot -> old slot), moved (a buffer may
+  // own memory) through a scratch array kept between sorts.
+  void reorder_buffers(std::vector<InformationBuffer>& values, const std::uint32_t* order) {
+    const std::size_t count = values.size();
+    buffer_scratch_.resize(count);
+#pragma omp parallel for schedule(static)
+    for (std::size_t slot = 0; slot < count; ++slot) buffer_scratch_[slot] = std::move(values[order[slot]]);
+    values.swap(buffer_scratch_);
+  }
   void allocate_storage(std::size_t count) {
     // The sort's cell index and order (2 x 4 bytes) fit the pressure factor's
     // 8; its reorder buffer (the widest array: a Number or 8 bytes) the impulses.
@@ -160,6 +187,7 @@ private:
   }
   std::size_t storage_slots_ = 0;        // the slots pressure_storage and impulse_storage hold
   std::vector<std::uint32_t> cell_fill_; // the sort's counts and fill pointers, threads x cells
+  std::vector<InformationBuffer> buffer_scratch_; // the buffers' reorder storage
 };
 
 } // namespace revsph

@@ -71,7 +71,7 @@ public:
   // One application to every fluid pair. Forward (after the step): squeeze.
   // Reversed (before the step, momenta flipped): the inverse squeeze of the
   // flipped momenta. `inverse` undoes either of them with the pair list of
-  // the call it undoes. `buffers[k]` holds the buffers of axis k by id; the
+  // the call it undoes. `buffers[k]` holds the buffers of axis k by slot; the
   // count of damped pairs goes to `damped` (minus when unsqueezing). A pair
   // whose momenta would leave the lattice stops the run with every
   // particle as it was.
@@ -146,11 +146,11 @@ private:
     const std::uint32_t low = slot[pair.id_low], high = slot[pair.id_high];
     for (int step = 0; step < Dim; ++step) {
       const int axis = unsqueezing ? Dim - 1 - step : step;
-      if (!exchange_axis(momentum[axis][low], momentum[axis][high], (*buffers[axis])[pair.id_low],
+      if (!exchange_axis(momentum[axis][low], momentum[axis][high], (*buffers[axis])[low],
                          pair.numerator[axis], flipped, unsqueezing)) {
         for (int back = step; back-- > 0;) {
           const int done = unsqueezing ? Dim - 1 - back : back;
-          exchange_axis(momentum[done][low], momentum[done][high], (*buffers[done])[pair.id_low], pair.numerator[done],
+          exchange_axis(momentum[done][low], momentum[done][high], (*buffers[done])[low], pair.numerator[done],
                         flipped, !unsqueezing);
         }
         return false;

@@ -121,7 +121,7 @@ public:
   // One sweep over every fluid particle. Forward (after the step): squeeze.
   // Reversed (before the step, momenta flipped): the inverse of the flipped
   // momenta. `inverse` undoes either of them. `buffers[k]` holds axis k's
-  // buffers by id; the count of damped particles goes to `damped` (minus
+  // buffers by slot; the count of damped particles goes to `damped` (minus
   // when unsqueezing). A momentum that would leave the lattice stops the run
   // with every particle as it was.
   void apply(State& state, std::array<std::vector<InformationBuffer>*, Dim> buffers, bool reversed, bool inverse,
@@ -283,14 +283,13 @@ private:
   bool exchange_particle(State& state, const std::array<std::vector<InformationBuffer>*, Dim>& buffers, std::uint32_t a,
                          const std::array<Number, Dim>& reference, bool reversed, bool unsqueezing) const {
     auto& momentum = state.particles.momentum;
-    const std::uint32_t id = state.particles.id[a];
     for (int step = 0; step < Dim; ++step) {
       const int axis = unsqueezing ? Dim - 1 - step : step;
-      if (!exchange_deviation(momentum[axis][a], reference[axis], (*buffers[axis])[id], numerator_, reversed,
+      if (!exchange_deviation(momentum[axis][a], reference[axis], (*buffers[axis])[a], numerator_, reversed,
                               unsqueezing)) {
         for (int back = step; back-- > 0;) {
           const int done = unsqueezing ? Dim - 1 - back : back;
-          exchange_deviation(momentum[done][a], reference[done], (*buffers[done])[id], numerator_, reversed,
+          exchange_deviation(momentum[done][a], reference[done], (*buffers[done])[a], numerator_, reversed,
                              !unsqueezing);
         }
         return false;

@@ -46,9 +46,10 @@ public:
   std::uint64_t state_hash() override {
     return read_on_root(std::uint64_t{0}, [&] {
       const std::uint64_t phase_space = phase_space_hash_of(live_view());
+      const ConveyorTable calibration = atmosphere_.walls.calibration(); // by id, for this hash only
       const LiveParts<Dim, Number> parts{state_,        state_.slots_by_id(), info_.lattice.width,
                                          info_.lattice.quanta, signed_steps_, direction_,
-                                         atmosphere_.walls.calibration()};
+                                         calibration};
       return state_hash_of_parts(parts, phase_space, dt_, scene_.canonical_text);
     });
   }
@@ -78,7 +79,7 @@ public:
   }
   DissipationReport dissipation() const override {
     require_slabs("dissipation");
-    DissipationReport report = atmosphere_.reversible_damping.report();
+    DissipationReport report = atmosphere_.reversible_damping.report(state_);
     if (split() && report.buffered) report = dissipation_over_ranks(report);
     return report;
   }
@@ -159,9 +160,7 @@ private:
   void count_particles(bool over_ranks);
   DissipationReport dissipation_over_ranks(const DissipationReport& local) const;
   // The state and its dissipation buffers in id order, for the hash and the comparison.
-  LatticeView<Dim, Number> live_view() {
-    return view_of(state_, atmosphere_.reversible_damping.buffers_x(), atmosphere_.reversible_damping.buffers_z());
-  }
+  LatticeView<Dim, Number> live_view() { return view_of(state_); }
   void step();
   // Forces for a kick of `kick` dt (the first kick of a step unless told
   // otherwise); `sorted` skips the sort when the particles were sorted at
@@ -176,7 +175,7 @@ private:
     if constexpr (Dim == 2) {
       if (!viscosity_.enabled()) return;
       auto& damping = atmosphere_.reversible_damping;
-      viscosity_.apply(state_, {&damping.buffers_x(), &damping.buffers_z()}, reversed, inverse, damping.damped_steps(),
+      viscosity_.apply(state_, {&state_.buffer_x, &state_.buffer_z}, reversed, inverse, damping.damped_steps(),
                        failure, steps_);
     }
   }
@@ -187,7 +186,7 @@ private:
       // The time index the forward step ends at, or the reversed one starts at.
       if (!particle_scale_damping_.due(reversed ? signed_steps_ : signed_steps_ + 1)) return;
       auto& damping = atmosphere_.reversible_damping;
-      particle_scale_damping_.apply(state_, {&damping.buffers_x(), &damping.buffers_z()}, reversed, inverse,
+      particle_scale_damping_.apply(state_, {&state_.buffer_x, &state_.buffer_z}, reversed, inverse,
                                     damping.damped_steps(), failure, steps_);
     }
   }
@@ -221,7 +220,7 @@ private:
   }
   // The sponge, the lateral zones and the pair viscosity, reversible
   // (buffered) or not, and the lines `info` lists them under.
-  void set_up_dissipation(const Scene& scene, std::size_t particles);
+  void set_up_dissipation(const Scene& scene);
   // Damped steps before t = 0 (irreversible, a setup step).
   void relax(long long steps, double damping);
 

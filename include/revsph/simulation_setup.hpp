@@ -75,9 +75,8 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
     // The same formula as during the run, so a roundtrip ends on the same bits.
     atmosphere_.walls.place(state_, 0.0, FlowRamp{}, 0, dt_);
   }
-  set_up_dissipation(scene, total);
-  auto& damping = atmosphere_.reversible_damping;
-  forces_.slabs.carry_buffers(&damping.buffers_x(), &damping.buffers_z());
+  set_up_dissipation(scene);
+  if (atmosphere_.reversible_damping.enabled()) state_.hold_dissipation_buffers();
   const std::vector<std::uint32_t> generated_ids = std::move(initial->id);
   const GeneratedValues hydrostatic_by_id{&generated_ids, std::move(initial->hydrostatic_pressure)};
   const GeneratedValues entropy_by_id{&generated_ids, std::move(initial->entropy)};
@@ -218,19 +217,19 @@ DissipationReport Simulation<Dim, Number>::dissipation_over_ranks(const Dissipat
 }
 
 template <int Dim, class Number>
-void Simulation<Dim, Number>::set_up_dissipation(const Scene& scene, std::size_t particles) {
+void Simulation<Dim, Number>::set_up_dissipation(const Scene& scene) {
   atmosphere_.sponge = scene.sponge;
   atmosphere_.lateral_zones = scene.lateral_zones;
   // The floating references have no lattice to keep bits of: their damping is the irreversible one.
   const bool reversible_damping = (scene.sponge.enabled ? scene.sponge.reversible : scene.lateral_zones.reversible);
   if ((scene.sponge.enabled || scene.lateral_zones.enabled) && reversible_damping && Traits::is_lattice) {
-    atmosphere_.reversible_damping = ReversibleDamping<Dim, Number>(scene.sponge, scene.lateral_zones, state_, dt_, particles);
+    atmosphere_.reversible_damping = ReversibleDamping<Dim, Number>(scene.sponge, scene.lateral_zones, state_, dt_);
   }
   if (scene.viscosity > 0) {
     if (!Traits::is_lattice || Dim != 2) throw InputError("sph.viscosity: needs a 2D scene on a lattice width");
     viscosity_ = PairViscosity<Dim, Number>(scene.viscosity, scene.kernel, scene.support_radius(), scene.signal_speed(),
                                             math::whole_power(scene.spacing, Dim), dt_);
-    atmosphere_.reversible_damping.hold_buffers(particles);
+    atmosphere_.reversible_damping.hold_buffers();
     info_.terms.push_back(viscosity_.describe());
   }
   if (scene.particle_scale_damping > 0) {
@@ -238,7 +237,7 @@ void Simulation<Dim, Number>::set_up_dissipation(const Scene& scene, std::size_t
     particle_scale_damping_ = ParticleScaleDamping<Dim, Number>(
         scene.particle_scale_damping, scene.particle_scale_order, scene.particle_scale_radius * scene.spacing,
         scene.particle_scale_interval, dt_);
-    atmosphere_.reversible_damping.hold_buffers(particles);
+    atmosphere_.reversible_damping.hold_buffers();
     info_.terms.push_back(particle_scale_damping_.describe());
   }
   if (atmosphere_.reversible_damping.enabled()) {
@@ -266,7 +265,7 @@ void Simulation<Dim, Number>::relax(long long steps, double damping) {
        << max_speed() << " m/s";
   info_.setup_steps.push_back(text.str());
   // t = 0 is the relaxed state, with empty dissipation buffers.
-  atmosphere_.reversible_damping.clear();
+  atmosphere_.reversible_damping.clear(state_);
   steps_ = 0;
   signed_steps_ = 0;
   max_speed_seen_ = 0;
@@ -285,7 +284,7 @@ StateRecord Simulation<Dim, Number>::export_state() {
   record.energy_scale = energy_watch_.scale;
   export_particles(state_, forces_, scene_, record);
   record.conveyor = atmosphere_.walls.calibration();
-  atmosphere_.reversible_damping.export_buffers(record);
+  atmosphere_.reversible_damping.export_buffers(state_, state_.slots_by_id(), record);
   return record;
 }
 
@@ -294,7 +293,7 @@ void Simulation<Dim, Number>::import_state(const StateRecord& record) {
   gather_split(true);
   import_particles(state_, info_.lattice, record);
   import_calibration(record);
-  atmosphere_.reversible_damping.import_buffers(record);
+  atmosphere_.reversible_damping.import_buffers(record, state_);
   steps_ = record.steps;
   signed_steps_ = record.signed_steps;
   direction_ = record.direction;

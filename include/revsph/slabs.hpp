@@ -37,6 +37,7 @@
 #include <cstring>
 #include <stdexcept>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace revsph {
@@ -93,13 +94,6 @@ public:
   // The widths whose sums over the ranks are exact (the others run on one rank).
   static constexpr bool supported = std::is_same_v<Number, std::int64_t> || std::is_same_v<Number, int128>;
 
-  // The dissipation buffers by id that travel with their particles (none:
-  // empty vectors or null).
-  void carry_buffers(std::vector<InformationBuffer>* x, std::vector<InformationBuffer>* z) {
-    buffer_x_ = x;
-    buffer_z_ = z;
-  }
-
   // Whether the state can be split over `ranks` ranks: at least one layer a rank.
   static bool fits(const State& state, int ranks) { return state.grid.count[Dim - 1] >= ranks; }
 
@@ -114,7 +108,6 @@ public:
     for (std::size_t a = 0; a < state.size(); ++a) {
       const std::int64_t layer = layer_of(state, a);
       keep_[a] = layer >= first_layer_ && layer < end_layer_;
-      if (!keep_[a]) clear_buffers(state.particles.id[a]);
     }
     compact(state, state.impulses_valid ? &impulses : nullptr);
     if (!ranks::root()) damped_steps = 0;
@@ -236,7 +229,6 @@ public:
       if (destination_[a] == up) pack_whole(to_above, state, a);
       else if (destination_[a] == down) pack_whole(to_below, state, a);
       if (!keep_[a]) {
-        clear_buffers(state.particles.id[a]);
         ++migrated_;
         // Out of the last rank's top layer into layer 0, or the other way.
         const std::int64_t layer = layer_[a];
@@ -385,7 +377,8 @@ private:
   }
 
   // Every per-particle array of the state: positions, momenta, kinds, ids,
-  // the per-particle masses and constants (when not uniform), the density counts.
+  // the per-particle masses and constants (when not uniform), the density
+  // counts and the dissipation buffers (when held).
   template <class Body>
   static void for_each_array(State& state, Body&& body) {
     auto& particles = state.particles;
@@ -398,6 +391,10 @@ private:
     if (!particles.mass.uniform()) body(particles.mass.values);
     if (!particles.eos_constant.uniform()) body(particles.eos_constant.values);
     body(state.density_count);
+    if (state.buffered) {
+      body(state.buffer_x);
+      body(state.buffer_z);
+    }
   }
 
   static void resize(State& state, std::size_t count) {
@@ -411,7 +408,7 @@ private:
     for (std::size_t a = 0; a < count; ++a) {
       if (!keep_[a]) continue;
       if (kept != a) {
-        for_each_array(state, [&](auto& values) { values[kept] = values[a]; });
+        for_each_array(state, [&](auto& values) { values[kept] = std::move(values[a]); });
         if (impulses) {
           for (int axis = 0; axis < Dim; ++axis) (*impulses)[axis][kept] = (*impulses)[axis][a];
         }
@@ -421,26 +418,19 @@ private:
     resize(state, kept);
   }
 
-  void clear_buffers(std::uint32_t id) {
-    if (buffer_x_ && id < buffer_x_->size()) (*buffer_x_)[id] = InformationBuffer{};
-    if (buffer_z_ && id < buffer_z_->size()) (*buffer_z_)[id] = InformationBuffer{};
-  }
-  bool with_buffers() const { return buffer_x_ && !buffer_x_->empty(); }
-
   // A particle with everything it carries.
   void pack_whole(slab_detail::Writer& writer, const State& state, std::size_t a) const {
     const auto& particles = state.particles;
-    const std::uint32_t id = particles.id[a];
-    writer.put(id);
+    writer.put(particles.id[a]);
     writer.put(particles.kind[a]);
     for (int axis = 0; axis < Dim; ++axis) writer.put(particles.position[axis][a]);
     for (int axis = 0; axis < Dim; ++axis) writer.put(particles.momentum[axis][a]);
     if (!particles.mass.uniform()) writer.put(particles.mass.values[a]);
     if (!particles.eos_constant.uniform()) writer.put(particles.eos_constant.values[a]);
     writer.put(state.density_count[a]);
-    if (with_buffers()) {
-      writer.put_buffer((*buffer_x_)[id]);
-      writer.put_buffer((*buffer_z_)[id]);
+    if (state.buffered) {
+      writer.put_buffer(state.buffer_x[a]);
+      writer.put_buffer(state.buffer_z[a]);
     }
   }
   // Into the slot `slot_for(id)` names (which must exist); returns it.
@@ -456,9 +446,9 @@ private:
     if (!particles.mass.uniform()) particles.mass.values[slot] = reader.get<double>();
     if (!particles.eos_constant.uniform()) particles.eos_constant.values[slot] = reader.get<double>();
     state.density_count[slot] = reader.get<std::int64_t>();
-    if (with_buffers()) {
-      (*buffer_x_)[id] = reader.get_buffer();
-      (*buffer_z_)[id] = reader.get_buffer();
+    if (state.buffered) {
+      state.buffer_x[slot] = reader.get_buffer();
+      state.buffer_z[slot] = reader.get_buffer();
     }
     return slot;
   }
@@ -506,8 +496,6 @@ private:
   std::size_t owned_first_ = 0, owned_end_ = 0;   // this rank's own slots after the sort
   std::int64_t migrated_ = 0, migrated_across_seam_ = 0;
   long long own_damped_steps_ = 0; // rank 0's own, while it holds the whole state
-  std::vector<InformationBuffer>* buffer_x_ = nullptr;
-  std::vector<InformationBuffer>* buffer_z_ = nullptr;
   // Kept between steps: the exchange allocates only when a message grows.
   std::vector<std::uint8_t> keep_, destination_;
   std::vector<std::int64_t> layer_; // each slot's layer after the drift

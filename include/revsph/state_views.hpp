@@ -1,8 +1,7 @@
 // The state hashes and the one state comparison, over id-ordered views of
 // a state. A view has size(), dimension(), position(axis, id),
-// momentum(axis, id) (a lattice number or a float) and buffers_x(),
-// buffers_z() (the dissipation buffers by id; empty when the state has
-// none). The engine's live state, the roundtrip's saved start and a
+// momentum(axis, id) (a lattice number or a float), buffered() (whether
+// the state has dissipation buffers) and buffer_x(id), buffer_z(id). The engine's live state, the roundtrip's saved start and a
 // snapshot's record are all seen through views, so `run`, `roundtrip`,
 // `diff` and the snapshot check hash and compare the same way.
 //
@@ -36,10 +35,12 @@ void mix_number(StateHash& hash, const Value& value) {
   else hash.mix(value);
 }
 
-// The buffer of `id`, or the empty buffer when the view holds fewer.
-inline const InformationBuffer& buffer_at(const std::vector<InformationBuffer>& buffers, std::size_t id) {
+// The buffer of `id` on axis x (z: false), or the empty buffer when the view has none.
+template <class View>
+const InformationBuffer& buffer_at(const View& view, std::size_t id, bool x) {
   static const InformationBuffer empty;
-  return id < buffers.size() ? buffers[id] : empty;
+  if (!view.buffered()) return empty;
+  return x ? view.buffer_x(id) : view.buffer_z(id);
 }
 
 } // namespace detail
@@ -55,11 +56,11 @@ std::uint64_t phase_space_hash_of(const View& view) {
       detail::mix_number(hash, view.momentum(axis, id));
     }
   }
-  const std::vector<InformationBuffer>& x = view.buffers_x();
-  const std::vector<InformationBuffer>& z = view.buffers_z();
-  for (std::size_t id = 0; id < x.size(); ++id) {
-    x[id].mix_into(hash);
-    z[id].mix_into(hash);
+  if (view.buffered()) {
+    for (std::size_t id = 0; id < view.size(); ++id) {
+      view.buffer_x(id).mix_into(hash);
+      view.buffer_z(id).mix_into(hash);
+    }
   }
   return hash.value();
 }
@@ -99,8 +100,8 @@ CompareReport compare_states(const A& a, const B& b, Separation&& separation, do
         differs |= dq != 0 || dp != 0;
       }
     }
-    const bool buffers_differ = !(detail::buffer_at(a.buffers_x(), id) == detail::buffer_at(b.buffers_x(), id)) ||
-                                !(detail::buffer_at(a.buffers_z(), id) == detail::buffer_at(b.buffers_z(), id));
+    const bool buffers_differ = !(detail::buffer_at(a, id, true) == detail::buffer_at(b, id, true)) ||
+                                !(detail::buffer_at(a, id, false) == detail::buffer_at(b, id, false));
     report.particles_differing += differs;
     report.buffers_differing += buffers_differ;
     report.state_differing += differs || buffers_differ;
@@ -154,8 +155,10 @@ struct RecordView {
     if constexpr (std::is_same_v<Value, double>) return record.momentum_real[axis][id];
     else return record.momentum[axis][id];
   }
-  const std::vector<InformationBuffer>& buffers_x() const { return record.sponge_buffer_x; }
-  const std::vector<InformationBuffer>& buffers_z() const { return record.sponge_buffer_z; }
+  // A record's buffers are all its particles' or none (snapshot.cpp reads them so).
+  bool buffered() const { return !record.sponge_buffer_x.empty(); }
+  const InformationBuffer& buffer_x(std::size_t id) const { return record.sponge_buffer_x[id]; }
+  const InformationBuffer& buffer_z(std::size_t id) const { return record.sponge_buffer_z[id]; }
 };
 
 // Calls visit(RecordView<int128>) for a lattice record, visit(RecordView<double>) for a float one.

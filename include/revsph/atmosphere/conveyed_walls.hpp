@@ -11,6 +11,7 @@
 #include "revsph/scene.hpp"
 #include "revsph/setup.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -28,38 +29,29 @@ class ConveyedWalls {
 
 public:
   ConveyedWalls() = default;
-  // Records, by id, the conveyed walls' x at t = 0 and depth below h(x),
-  // for the `total` particles of the scene: those of `initial`, and with
+  // Records the conveyed walls' ids, x at t = 0 and depth below h(x), of
+  // the `total` particles of the scene: those of `initial`, and with
   // `over_ranks` those the other ranks generated (the walls may move to
-  // any rank's slab).
+  // any rank's slab). Every rank holds every conveyed wall's entry: a
+  // table that grows with the walls under the terrain, not with the particles.
   ConveyedWalls(const Scene& scene, const InitialParticles& initial, std::size_t total, bool over_ranks)
-      : terrain_(scene.terrain), period_(scene.size[0]) {
-    conveyed_.assign(total, false);
-    x_.assign(total, 0.0);
-    depth_.assign(total, 0.0);
-    struct Entry {
-      std::uint64_t id;
-      double x, depth;
-    };
-    std::vector<Entry> mine;
+      : terrain_(scene.terrain), period_(scene.size[0]), total_(total) {
+    std::vector<Wall> mine;
     for (std::size_t i = 0; i < initial.conveyed.size(); ++i) {
       if (!initial.conveyed[i]) continue;
       const double x = initial.position[0][i];
-      mine.push_back({initial.id_of(i), x, initial.position[Dim - 1][i] - terrain_.elevation(x)});
+      mine.push_back({static_cast<std::uint32_t>(initial.id_of(i)), x, initial.position[Dim - 1][i] - terrain_.elevation(x)});
     }
+    static_assert(std::is_trivially_copyable_v<Wall>);
     std::vector<std::byte> all;
-    if (over_ranks) ranks::gather_all_bytes(mine.data(), mine.size() * sizeof(Entry), all);
+    if (over_ranks) ranks::gather_all_bytes(mine.data(), mine.size() * sizeof(Wall), all);
     else all.assign(reinterpret_cast<const std::byte*>(mine.data()), reinterpret_cast<const std::byte*>(mine.data() + mine.size()));
-    for (std::size_t at = 0; at + sizeof(Entry) <= all.size(); at += sizeof(Entry)) {
-      Entry entry;
-      std::memcpy(&entry, all.data() + at, sizeof entry);
-      conveyed_[entry.id] = true;
-      x_[entry.id] = entry.x;
-      depth_[entry.id] = entry.depth;
-    }
+    walls_.resize(all.size() / sizeof(Wall));
+    if (!walls_.empty()) std::memcpy(walls_.data(), all.data(), walls_.size() * sizeof(Wall));
+    std::sort(walls_.begin(), walls_.end(), [](const Wall& a, const Wall& b) { return a.id < b.id; });
   }
 
-  bool conveyed(std::size_t id) const { return !conveyed_.empty() && conveyed_[id]; }
+  bool conveyed(std::size_t id) const { return find(static_cast<std::uint32_t>(id)) != nullptr; }
 
   // Where a conveyed wall that started at x0 (m), `depth` below h(x0),
   // stands after a shift of `shift` m along the channel: (x, z).
@@ -76,9 +68,10 @@ public:
     std::vector<WallConveyor::Site> sites;
     const auto& particles = state.particles;
     for (std::size_t slot = 0; slot < state.size(); ++slot) {
-      const std::size_t id = particles.id[slot];
-      if (particles.kind[slot] != Kind::wall || !conveyed_[id]) continue;
-      sites.push_back({id, x_[id], depth_[id], particles.mass[slot], particles.eos_constant[slot]});
+      if (particles.kind[slot] != Kind::wall) continue;
+      const Wall* wall = find(particles.id[slot]);
+      if (!wall) continue;
+      sites.push_back({wall->id, wall->x, wall->depth, particles.mass[slot], particles.eos_constant[slot]});
     }
     if (over_ranks) {
       static_assert(std::is_trivially_copyable_v<WallConveyor::Site>);
@@ -87,17 +80,20 @@ public:
       sites.resize(all.size() / sizeof(WallConveyor::Site));
       if (!all.empty()) std::memcpy(sites.data(), all.data(), all.size());
     }
-    conveyor_ = WallConveyor(sites, conveyed_.size(), spacing, period_);
+    conveyor_ = WallConveyor(sites, total_, spacing, period_);
   }
 
   // The calibration as data (empty before calibrate), and the one a
   // snapshot stored, used instead of calibrate's; throws InputError when it
   // cannot serve this scene.
-  const ConveyorTable& calibration() const { return conveyor_.table(); }
+  ConveyorTable calibration() const { return conveyor_.table(); }
   void use_calibration(const ConveyorTable& table) {
-    const std::string defect = table.defect(conveyed_.size());
+    const std::string defect = table.defect(total_);
     if (!defect.empty()) throw InputError("restart: the state's conveyor calibration does not fit the scene: " + defect);
-    conveyor_ = WallConveyor(table);
+    std::vector<std::uint32_t> ids;
+    ids.reserve(walls_.size());
+    for (const Wall& wall : walls_) ids.push_back(wall.id);
+    conveyor_ = WallConveyor(table, ids);
   }
 
   // The walls where they stand after `signed_step` steps at U (m/s),
@@ -110,9 +106,10 @@ public:
     const auto calibration_shift = conveyor_.empty() ? WallConveyor::Shift{} : conveyor_.shift_of(shift);
 #pragma omp parallel for schedule(static)
     for (std::size_t a = 0; a < count; ++a) {
-      const auto id = static_cast<std::size_t>(particles.id[a]);
-      if (particles.kind[a] != Kind::wall || !conveyed_[id]) continue;
-      const auto [x, z] = placed(terrain_, period_, x_[id], depth_[id], shift);
+      if (particles.kind[a] != Kind::wall) continue;
+      const Wall* wall = find(particles.id[a]);
+      if (!wall) continue;
+      const auto [x, z] = placed(terrain_, period_, wall->x, wall->depth, shift);
       Number qx{}, qz{};
       Traits::from_real((x - state.box_lower[0]) / state.position_quantum, qx);
       Traits::from_real((z - state.box_lower[Dim - 1]) / state.position_quantum, qz);
@@ -120,17 +117,28 @@ public:
       particles.position[0][a] = qx;
       particles.position[Dim - 1][a] = qz;
       if (conveyor_.empty()) continue;
-      const auto values = conveyor_.at(id, calibration_shift);
+      const auto values = conveyor_.at(wall->id, calibration_shift);
       if (!particles.mass.uniform()) particles.mass.values[a] = values.mass;
       if (!particles.eos_constant.uniform()) particles.eos_constant.values[a] = values.constant;
     }
   }
 
 private:
+  // A conveyed wall: its id, x at t = 0 and depth below h(x), m.
+  struct Wall {
+    std::uint32_t id;
+    double x, depth;
+  };
+  // The entry of particle `id`, or null when it is not a conveyed wall.
+  const Wall* find(std::uint32_t id) const {
+    const auto found =
+        std::lower_bound(walls_.begin(), walls_.end(), id, [](const Wall& wall, std::uint32_t key) { return wall.id < key; });
+    return found != walls_.end() && found->id == id ? &*found : nullptr;
+  }
   Terrain terrain_;
-  double period_ = 0; // m, the channel length
-  std::vector<bool> conveyed_;     // by id
-  std::vector<double> x_, depth_;  // by id, m
+  double period_ = 0;     // m, the channel length
+  std::size_t total_ = 0; // the scene's particles, the ids' range
+  std::vector<Wall> walls_; // ascending id
   WallConveyor conveyor_;
 };
 

@@ -27,7 +27,9 @@ namespace revsph {
 
 // The calibration as data, what a snapshot stores: the t = 0 mass and K of
 // the wall under the terrain by layer (row) and column, columns `spacing`
-// metres apart, and each particle's row and column by id.
+// metres apart, and each particle's row and column by id. In a run the
+// conveyor (WallConveyor) keeps the rows and columns of the conveyed walls
+// only, so its memory grows with the walls, not with the particles.
 struct ConveyorTable {
   double spacing = 0;      // m, between columns
   std::size_t columns = 0;
@@ -62,39 +64,60 @@ public:
   };
 
   WallConveyor() = default;
-  // A table already made (read from a snapshot; ConveyorTable::defect empty).
-  explicit WallConveyor(ConveyorTable table) : table_(std::move(table)) {}
+  // A table already made (read from a snapshot; ConveyorTable::defect empty
+  // for `id_count` particles), for the conveyed walls `ids` (ascending).
+  WallConveyor(const ConveyorTable& table, const std::vector<std::uint32_t>& ids)
+      : spacing_(table.spacing), columns_(table.columns), id_count_(table.row_of.size()), mass_(table.mass),
+        constant_(table.constant) {
+    places_.reserve(ids.size());
+    for (const std::uint32_t id : ids) places_.push_back({id, table.row_of[id], table.column_of[id]});
+  }
   // `spacing` is the scene's spacing and `period` the channel length; the
   // columns are those of the setup, period/n apart with n = round(period /
-  // spacing). Every layer must hold one particle per column.
-  WallConveyor(const std::vector<Site>& sites, std::size_t id_count, double spacing, double period) {
-    ConveyorTable& t = table_;
-    t.row_of.assign(id_count, 0);
-    t.column_of.assign(id_count, 0);
-    t.columns = static_cast<std::size_t>(std::max(1LL, std::llround(period / spacing)));
-    t.spacing = period / static_cast<double>(t.columns);
+  // spacing). Every layer must hold one particle per column. Rows are
+  // numbered in the order their depths first appear among `sites`.
+  WallConveyor(const std::vector<Site>& sites, std::size_t id_count, double spacing, double period) : id_count_(id_count) {
+    columns_ = static_cast<std::size_t>(std::max(1LL, std::llround(period / spacing)));
+    spacing_ = period / static_cast<double>(columns_);
     std::map<long long, std::size_t> rows; // depth in 1/1000 spacing -> row
     for (const Site& site : sites) rows.emplace(std::llround(site.depth / spacing * 1000.0), rows.size());
-    t.mass.assign(rows.size() * t.columns, std::nan(""));
-    t.constant.assign(rows.size() * t.columns, std::nan(""));
+    mass_.assign(rows.size() * columns_, std::nan(""));
+    constant_.assign(rows.size() * columns_, std::nan(""));
+    places_.reserve(sites.size());
     for (const Site& site : sites) {
       const std::size_t row = rows.at(std::llround(site.depth / spacing * 1000.0));
-      const long long column = std::llround(site.x / t.spacing - 0.5);
-      if (column < 0 || static_cast<std::size_t>(column) >= t.columns || !std::isnan(t.mass[row * t.columns + column])) {
+      const long long column = std::llround(site.x / spacing_ - 0.5);
+      if (column < 0 || static_cast<std::size_t>(column) >= columns_ || !std::isnan(mass_[row * columns_ + column])) {
         throw std::logic_error("wall conveyor: the wall under the terrain is not one particle per column and layer");
       }
-      t.row_of[site.id] = static_cast<std::uint32_t>(row);
-      t.column_of[site.id] = static_cast<std::uint32_t>(column);
-      t.mass[row * t.columns + column] = site.mass;
-      t.constant[row * t.columns + column] = site.constant;
+      places_.push_back({static_cast<std::uint32_t>(site.id), static_cast<std::uint32_t>(row), static_cast<std::uint32_t>(column)});
+      mass_[row * columns_ + column] = site.mass;
+      constant_[row * columns_ + column] = site.constant;
     }
-    for (double m : t.mass) {
+    for (double m : mass_) {
       if (std::isnan(m)) throw std::logic_error("wall conveyor: a wall layer under the terrain has a gap");
     }
+    std::sort(places_.begin(), places_.end(), [](const Place& a, const Place& b) { return a.id < b.id; });
   }
 
-  bool empty() const { return table_.empty(); }
-  const ConveyorTable& table() const { return table_; }
+  bool empty() const { return mass_.empty(); }
+  // The calibration as data, every particle's row and column by id (0 for
+  // the particles that are not conveyed walls), as snapshots hold it.
+  ConveyorTable table() const {
+    ConveyorTable t;
+    if (empty()) return t;
+    t.spacing = spacing_;
+    t.columns = columns_;
+    t.row_of.assign(id_count_, 0);
+    t.column_of.assign(id_count_, 0);
+    for (const Place& place : places_) {
+      t.row_of[place.id] = place.row;
+      t.column_of[place.id] = place.column;
+    }
+    t.mass = mass_;
+    t.constant = constant_;
+    return t;
+  }
 
   // A shift of `shift` metres along x (either sign) in whole columns and
   // the fraction of one beyond: the same for every particle, so a caller
@@ -104,30 +127,40 @@ public:
     double fraction;
   };
   Shift shift_of(double shift) const {
-    const double moved = shift / table_.spacing;
+    const double moved = shift / spacing_;
     const double whole = std::floor(moved);
-    const long long count = static_cast<long long>(table_.columns);
+    const long long count = static_cast<long long>(columns_);
     long long columns = static_cast<long long>(whole) % count;
     if (columns < 0) columns += count;
     return {columns, moved - whole};
   }
 
-  // The t = 0 values at the place particle `id` has reached after `shift`.
+  // The t = 0 values at the place the conveyed wall `id` has reached after `shift`.
   struct Values {
     double mass, constant;
   };
   Values at(std::size_t id, const Shift& shift) const {
-    const std::size_t columns = table_.columns;
-    const std::size_t column = (table_.column_of[id] + static_cast<std::size_t>(shift.columns)) % columns;
-    const std::size_t here = table_.row_of[id] * columns + column;
-    const std::size_t next = table_.row_of[id] * columns + (column + 1) % columns;
+    const auto found = std::lower_bound(places_.begin(), places_.end(), id,
+                                        [](const Place& place, std::size_t key) { return place.id < key; });
+    if (found == places_.end() || found->id != id) throw std::logic_error("wall conveyor: not a conveyed wall");
+    const std::size_t column = (found->column + static_cast<std::size_t>(shift.columns)) % columns_;
+    const std::size_t here = found->row * columns_ + column;
+    const std::size_t next = found->row * columns_ + (column + 1) % columns_;
     const double f = shift.fraction;
-    return {(1.0 - f) * table_.mass[here] + f * table_.mass[next], (1.0 - f) * table_.constant[here] + f * table_.constant[next]};
+    return {(1.0 - f) * mass_[here] + f * mass_[next], (1.0 - f) * constant_[here] + f * constant_[next]};
   }
   Values at(std::size_t id, double shift) const { return at(id, shift_of(shift)); }
 
 private:
-  ConveyorTable table_;
+  // A conveyed wall's row and column of the t = 0 table.
+  struct Place {
+    std::uint32_t id, row, column;
+  };
+  double spacing_ = 0;      // m, between columns
+  std::size_t columns_ = 0;
+  std::size_t id_count_ = 0; // the scene's particles (the table's rows by id)
+  std::vector<Place> places_; // ascending id: the conveyed walls only
+  std::vector<double> mass_, constant_; // row x column
 };
 
 } // namespace revsph

@@ -33,6 +33,7 @@
 #include <new>
 #include <cmath>
 #include <cstdint>
+#include <span>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -47,9 +48,9 @@ class ReversibleDamping {
 public:
   ReversibleDamping() = default;
   // The tables for `sponge` and `zones` (either may be disabled) on the
-  // state's lattice, and empty buffers for each of the scene's `particles`
-  // (by id: a buffer stays with its particle through sorts).
-  ReversibleDamping(const Sponge& sponge, const LateralZones& zones, const State& state, double dt, std::size_t particles) {
+  // state's lattice. The buffers are the state's (lattice_state.hpp): the
+  // caller gives the state them when enabled().
+  ReversibleDamping(const Sponge& sponge, const LateralZones& zones, const State& state, double dt) {
     if (!sponge.enabled && !zones.enabled) return;
     enabled_ = true;
     // dz: the power of two of lattice units nearest to 1 m (at least 1).
@@ -81,22 +82,14 @@ public:
       // is written for a rising n).
       for (std::size_t k = 1; k < entries; ++k) numerator_x_[k] = std::max(numerator_x_[k], numerator_x_[k - 1]);
     }
-    buffer_x_.resize(particles);
-    buffer_z_.resize(particles);
-    done_.resize(particles);
   }
 
   bool enabled() const { return enabled_; }
 
-  // Empty buffers for every particle without a sponge or zones: the
-  // buffers of the other reversible dissipation (pair_viscosity.hpp).
-  void hold_buffers(std::size_t count) {
-    if (enabled_) return;
-    enabled_ = true;
-    buffer_x_.resize(count);
-    buffer_z_.resize(count);
-    done_.resize(count);
-  }
+  // Buffers for every particle without a sponge or zones, for the other
+  // reversible dissipation (pair_viscosity.hpp): enabled() from now on,
+  // which the report and the snapshots follow.
+  void hold_buffers() { enabled_ = true; }
   // The count the report gives as damped particle-steps; other reversible
   // dissipation adds its own damped steps to it.
   long long& damped_steps() { return damped_particle_steps_; }
@@ -153,6 +146,9 @@ private:
     const bool unsqueezing = reversed != inverse;
     auto& particles = state.particles;
     const std::size_t count = state.size();
+    auto& buffer_x = state.buffer_x;
+    auto& buffer_z = state.buffer_z;
+    done_.resize(count);
     long long damped = 0;
 #pragma omp parallel for schedule(static) reduction(+ : damped)
     for (std::size_t a = 0; a < count; ++a) {
@@ -167,18 +163,18 @@ private:
       // particle's x component taken back.
       bool x_done = false;
       try {
-        if (!exchange_deviation(particles.momentum[0][a], reference, buffer_x_[id], n, reversed, unsqueezing)) {
+        if (!exchange_deviation(particles.momentum[0][a], reference, buffer_x[a], n, reversed, unsqueezing)) {
           failure.record(id, "lattice overflow in the reversible damping");
           continue;
         }
         x_done = true;
-        if (!exchange_deviation(particles.momentum[Dim - 1][a], Number(0), buffer_z_[id], n, reversed, unsqueezing)) {
-          exchange_deviation(particles.momentum[0][a], reference, buffer_x_[id], n, reversed, !unsqueezing);
+        if (!exchange_deviation(particles.momentum[Dim - 1][a], Number(0), buffer_z[a], n, reversed, unsqueezing)) {
+          exchange_deviation(particles.momentum[0][a], reference, buffer_x[a], n, reversed, !unsqueezing);
           failure.record(id, "lattice overflow in the reversible damping");
           continue;
         }
       } catch (const std::bad_alloc&) {
-        if (x_done) exchange_deviation(particles.momentum[0][a], reference, buffer_x_[id], n, reversed, !unsqueezing);
+        if (x_done) exchange_deviation(particles.momentum[0][a], reference, buffer_x[a], n, reversed, !unsqueezing);
         failure.record(id, "out of memory for the reversible damping's buffers");
         continue;
       }
@@ -192,9 +188,8 @@ private:
       for (std::size_t a = 0; a < count; ++a) {
         if (!done_[a]) continue;
         const std::uint64_t n = keep_numerator(state, a);
-        const std::uint32_t id = particles.id[a];
-        exchange_deviation(particles.momentum[Dim - 1][a], Number(0), buffer_z_[id], n, reversed, !unsqueezing);
-        exchange_deviation(particles.momentum[0][a], reference_of(state, a, flow), buffer_x_[id], n, reversed, !unsqueezing);
+        exchange_deviation(particles.momentum[Dim - 1][a], Number(0), buffer_z[a], n, reversed, !unsqueezing);
+        exchange_deviation(particles.momentum[0][a], reference_of(state, a, flow), buffer_x[a], n, reversed, !unsqueezing);
       }
       failure.raise_if_failed(step);
     }
@@ -203,58 +198,64 @@ private:
 
 public:
 
-  // Bits held, summed over all buffers, and the most held by one particle.
-  std::uint64_t bits_total() const {
+  // Bits held, summed over the state's buffers (this rank's share on a
+  // split state), and the most held by one particle.
+  static std::uint64_t bits_total(const State& state) {
     std::uint64_t total = 0;
-    for (std::size_t id = 0; id < buffer_x_.size(); ++id) total += buffer_x_[id].bit_length() + buffer_z_[id].bit_length();
+    for (std::size_t a = 0; a < state.buffer_x.size(); ++a) total += state.buffer_x[a].bit_length() + state.buffer_z[a].bit_length();
     return total;
   }
-  std::uint64_t bits_max_particle() const {
+  static std::uint64_t bits_max_particle(const State& state) {
     std::uint64_t largest = 0;
-    for (std::size_t id = 0; id < buffer_x_.size(); ++id) {
-      largest = std::max<std::uint64_t>(largest, buffer_x_[id].bit_length() + buffer_z_[id].bit_length());
+    for (std::size_t a = 0; a < state.buffer_x.size(); ++a) {
+      largest = std::max<std::uint64_t>(largest, state.buffer_x[a].bit_length() + state.buffer_z[a].bit_length());
     }
     return largest;
   }
   long long damped_particle_steps() const { return damped_particle_steps_; }
 
-  DissipationReport report() const {
+  DissipationReport report(const State& state) const {
     if (!enabled_) return {};
-    return {true, bits_total(), bits_max_particle(), damped_particle_steps_};
+    return {true, bits_total(state), bits_max_particle(state), damped_particle_steps_};
   }
 
-  void export_buffers(StateRecord& record) const {
-    record.sponge_buffer_x = buffer_x_;
-    record.sponge_buffer_z = buffer_z_;
+  // The buffers into the record by id; `slot` is the state's id -> slot table.
+  void export_buffers(const State& state, std::span<const std::uint32_t> slot, StateRecord& record) const {
+    record.sponge_buffer_x.clear();
+    record.sponge_buffer_z.clear();
+    if (enabled_) {
+      record.sponge_buffer_x.reserve(slot.size());
+      record.sponge_buffer_z.reserve(slot.size());
+      for (const std::uint32_t a : slot) {
+        record.sponge_buffer_x.push_back(state.buffer_x[a]);
+        record.sponge_buffer_z.push_back(state.buffer_z[a]);
+      }
+    }
     record.damped_particle_steps = damped_particle_steps_;
   }
-  // A record without buffers (a snapshot of a scene without the reversible
-  // sponge) is refused for a scene with one, and the other way round.
-  void import_buffers(const StateRecord& record) {
-    const std::size_t expected = enabled_ ? buffer_x_.size() : 0;
+  // The record's buffers into the state, whose slots are in id order
+  // (import_particles). A record without buffers (a snapshot of a scene
+  // without the reversible sponge) is refused for a scene with one, and the
+  // other way round.
+  void import_buffers(const StateRecord& record, State& state) {
+    const std::size_t expected = enabled_ ? state.size() : 0;
     if (record.sponge_buffer_x.size() != expected || record.sponge_buffer_z.size() != expected) {
       throw InputError(std::string("restart: ") +
                        (enabled_ ? "the scene has a reversible sponge, the state has no sponge buffers for it"
                                  : "the state holds sponge buffers, the scene has no reversible sponge"));
     }
     if (!enabled_) return;
-    buffer_x_ = record.sponge_buffer_x;
-    buffer_z_ = record.sponge_buffer_z;
+    state.buffer_x = record.sponge_buffer_x;
+    state.buffer_z = record.sponge_buffer_z;
     damped_particle_steps_ = record.damped_particle_steps;
   }
 
-  // Empties every buffer (the state at t = 0, after the irreversible setup).
-  void clear() {
-    for (auto& buffer : buffer_x_) buffer = InformationBuffer();
-    for (auto& buffer : buffer_z_) buffer = InformationBuffer();
+  // Empties every buffer of the state (the state at t = 0, after the irreversible setup).
+  void clear(State& state) {
+    for (auto& buffer : state.buffer_x) buffer = InformationBuffer();
+    for (auto& buffer : state.buffer_z) buffer = InformationBuffer();
     damped_particle_steps_ = 0;
   }
-
-  // The buffers in id order, x then z: for the hash, the comparison and snapshots.
-  const std::vector<InformationBuffer>& buffers_x() const { return buffer_x_; }
-  const std::vector<InformationBuffer>& buffers_z() const { return buffer_z_; }
-  std::vector<InformationBuffer>& buffers_x() { return buffer_x_; }
-  std::vector<InformationBuffer>& buffers_z() { return buffer_z_; }
 
   // The lines `info` lists the damping under, among the reversible terms.
   std::vector<std::string> describe(const Sponge& sponge, const LateralZones& zones) const {
@@ -278,7 +279,6 @@ private:
   std::vector<std::uint64_t> numerator_; // the sponge's n at z_b + k dz (empty: no sponge)
   int128 extent_x_ = 0;      // the periodic x extent, lattice units
   std::vector<std::uint64_t> numerator_x_; // the zones' n at k dz from the nearer end (empty: no zones)
-  std::vector<InformationBuffer> buffer_x_, buffer_z_; // by id
   std::vector<std::uint8_t> done_; // by slot: applied in the current call (for the undo of a failing one)
   long long damped_particle_steps_ = 0;
 };
