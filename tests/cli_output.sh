@@ -5,7 +5,8 @@
 #  - SIGINT finishes the step, writes a checkpoint, prints the resume
 #    command; resuming gives the uninterrupted result;
 #  - SIGKILL during writes never leaves a damaged file under a final name;
-#  - a truncated restart file is refused (exit 2, one line, nothing written).
+#  - a truncated restart file is refused (exit 2, one line, nothing written);
+#  - writing snapshots costs a piece of memory, not a copy of the state.
 . "$(dirname "$0")/cli_helpers.sh" "$@"
 scene="$cases/dam_break_coarse.toml"
 
@@ -47,7 +48,12 @@ rm -rf plain viscous0 every7 plain.json viscous0.json every7.json scene_diff.txt
 "$revsph" run "$scene" --steps 2500 --out whole --json --set output.every_steps=500 > whole.json 2>/dev/null
 "$revsph" run "$scene" --steps 2500 --out cut --set output.every_steps=500 > cut.out 2> cut.err &
 pid=$!
-sleep 1.5
+# Interrupted a fifth of the way in, once the snapshot of step 500 is there
+# (the whole run takes about 1.5 s on 2 cores).
+for _ in $(seq 1200); do
+  [ -f cut/dam_break_coarse_000000500.h5 ] && break
+  sleep 0.05
+done
 kill -INT $pid
 wait $pid
 code=$?
@@ -101,6 +107,19 @@ check "truncated restart: exit 2" [ $code -eq 2 ]
 check "truncated restart: one line naming the file" [ "$(wc -l < trunc.err)" -eq 1 ] && grep -q "truncated.h5" trunc.err
 check "truncated restart: nothing written" [ "$before" = "$after" ]
 cat trunc.err
+
+# Writing snapshots holds one piece of rows beside the state, not a copy of
+# it (a whole record of a 2D int64 state is about 140 bytes a particle, twice
+# the state's own): 262 144 particles, three snapshots and the picture drawn
+# from the last one. Written from whole records, this run peaked at 3.5
+# times the run without output.
+box=("$cases/perturbed_box.toml" --set particles.spacing=0.001953125 --steps 2 --threads 2)
+"$revsph" run "${box[@]}" --no-output --json > quiet.json 2> /dev/null
+"$revsph" run "${box[@]}" --set output.enabled=true --out box --json > written.json 2> /dev/null
+check "memory: 3 snapshots and the picture of 262 144 particles peak below 1.6 times the run without output" \
+  python3 -c "import sys; sys.exit(0 if $(field written.json peak_rss_bytes) < 1.6 * $(field quiet.json peak_rss_bytes) else 1)"
+check "memory: the run wrote its snapshots and picture" test -s "$(field written.json picture)"
+echo "peak memory: $(field quiet.json peak_rss_bytes) bytes without output, $(field written.json peak_rss_bytes) with"
 
 echo "cli_output: $failures failures"
 [ "$failures" -eq 0 ]

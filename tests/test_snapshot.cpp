@@ -372,6 +372,122 @@ TEST_CASE("the conveyor's calibration travels in the snapshot: a restart uses it
   std::filesystem::remove_all(folder);
 }
 
+// Every field of two records of the same particles, compared exactly.
+static void check_same_records(const StateRecord& a, const StateRecord& b) {
+  CHECK(a.size() == b.size());
+  CHECK(a.id == b.id);
+  CHECK(a.kind == b.kind);
+  CHECK(a.mass == b.mass);
+  CHECK(a.constant == b.constant);
+  for (int axis = 0; axis < 3; ++axis) {
+    CHECK(a.position[axis] == b.position[axis]);
+    CHECK(a.momentum[axis] == b.momentum[axis]);
+    CHECK(a.position_real[axis] == b.position_real[axis]);
+    CHECK(a.momentum_real[axis] == b.momentum_real[axis]);
+    CHECK(a.x[axis] == b.x[axis]);
+    CHECK(a.v[axis] == b.v[axis]);
+  }
+  CHECK(a.density == b.density);
+  CHECK(a.pressure == b.pressure);
+  CHECK(a.sponge_buffer_x == b.sponge_buffer_x);
+  CHECK(a.sponge_buffer_z == b.sponge_buffer_z);
+  CHECK(a.damped_particle_steps == b.damped_particle_steps);
+  CHECK(a.conveyor == b.conveyor);
+  CHECK(a.steps == b.steps);
+  CHECK(a.signed_steps == b.signed_steps);
+}
+
+// The values of dataset `name` of the file at `path`, as bytes of its native
+// type; empty with `found` false when the file has no such dataset.
+static std::vector<unsigned char> dataset_bytes(const std::string& path, const std::string& name, bool& found) {
+  std::vector<unsigned char> bytes;
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  REQUIRE(file >= 0);
+  found = H5Lexists(file, name.substr(0, name.find('/')).c_str(), H5P_DEFAULT) > 0 && H5Lexists(file, name.c_str(), H5P_DEFAULT) > 0;
+  if (found) {
+    const hid_t set = H5Dopen2(file, name.c_str(), H5P_DEFAULT);
+    const hid_t type = H5Dget_type(set);
+    const hid_t native = H5Tget_native_type(type, H5T_DIR_ASCEND);
+    const hid_t space = H5Dget_space(set);
+    bytes.resize(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space)) * H5Tget_size(native));
+    if (!bytes.empty()) CHECK(H5Dread(set, native, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data()) >= 0);
+    H5Sclose(space);
+    H5Tclose(native);
+    H5Tclose(type);
+    H5Dclose(set);
+  }
+  H5Fclose(file);
+  return bytes;
+}
+
+TEST_CASE("written piece by piece from the engine, a snapshot holds what the whole record's holds") {
+  const std::string folder = temporary_folder("pieces");
+  struct Case {
+    const char* name;
+    Scene scene;
+    long long steps;
+  };
+  const std::vector<Case> cases = {{"int64 gas", random_gas(2), 5},
+                                   {"int128 gas in 3D", random_gas(3, {"lattice.width=int128"}), 3},
+                                   {"float gas", random_gas(2, {"lattice.width=double"}), 5},
+                                   {"channel with terrain and sponge buffers", conveyor_channel(2), 30}};
+  for (const Case& item : cases) {
+    CAPTURE(item.name);
+    auto engine = make_engine(item.scene);
+    engine->advance(item.steps);
+    const StateRecord whole = engine->export_state();
+    const SnapshotMetadata metadata = metadata_of(item.scene, *engine);
+    write_snapshot(folder + "/whole.h5", whole, metadata);
+    // Pieces of 7 rows, the last one shorter: every piece boundary is crossed.
+    StateRecord piece;
+    const SnapshotRows rows{7, [&](std::size_t first, std::size_t end) -> const StateRecord& {
+                              engine->export_rows(first, end, piece);
+                              return piece;
+                            }};
+    REQUIRE(whole.size() % 7 != 0);
+    write_snapshot(folder + "/pieces.h5", engine->export_header(), whole.size(), rows, metadata);
+    const Snapshot from_whole = read_snapshot(folder + "/whole.h5");
+    const Snapshot from_pieces = read_snapshot(folder + "/pieces.h5");
+    check_same_records(from_pieces.state, from_whole.state);
+    check_same_records(from_pieces.state, whole);
+    // Every dataset, the derived fields the reader leaves out included.
+    int compared = 0;
+    for (const char* name : {"state/position", "state/momentum", "state/position_high", "state/position_low",
+                             "state/momentum_high", "state/momentum_low", "particles/id", "particles/kind",
+                             "particles/mass", "particles/constant", "sponge/buffer_x", "sponge/buffer_x_offsets",
+                             "sponge/buffer_z", "sponge/buffer_z_offsets", "conveyor/row", "conveyor/column",
+                             "conveyor/mass", "conveyor/constant", "fields/x", "fields/v", "fields/speed", "fields/rho",
+                             "fields/P", "fields/kind", "fields/T", "fields/theta"}) {
+      CAPTURE(name);
+      bool in_whole = false, in_pieces = false;
+      const auto expected = dataset_bytes(folder + "/whole.h5", name, in_whole);
+      const auto written = dataset_bytes(folder + "/pieces.h5", name, in_pieces);
+      CHECK(in_whole == in_pieces);
+      CHECK(written == expected);
+      compared += in_whole;
+    }
+    CHECK(compared >= 12);
+    CHECK(from_pieces.metadata.state_hash == hex64(engine->state_hash()));
+    if (std::string(item.name).find("buffers") != std::string::npos) {
+      REQUIRE_FALSE(whole.sponge_buffer_x.empty());
+      std::size_t held = 0;
+      for (const auto& buffer : whole.sponge_buffer_x) held += buffer.bit_length();
+      CHECK(held > 0); // the buffers hold bits, so their pieces' offsets are tested
+      REQUIRE_FALSE(whole.conveyor.empty());
+    }
+    // Control: the same first piece for every piece of rows writes a file
+    // whose integers are not the state's, and the reader refuses it.
+    const SnapshotRows stale{7, [&](std::size_t, std::size_t end) -> const StateRecord& {
+                               engine->export_rows(0, 7, piece);
+                               if (end % 7 != 0) engine->export_rows(0, end % 7, piece);
+                               return piece;
+                             }};
+    write_snapshot(folder + "/stale.h5", engine->export_header(), whole.size(), stale, metadata);
+    CHECK_THROWS_AS(read_snapshot(folder + "/stale.h5"), InputError);
+  }
+  std::filesystem::remove_all(folder);
+}
+
 TEST_CASE("the picture of a mountain scene is a window around the crest, stretched, with the stretch stated") {
   const PictureFrame full = picture_frame(case_scene("trex_baseline"));
   CHECK(full.lower[0] == doctest::Approx(200000.0 - 60000.0)); // six half-widths either side of the crest

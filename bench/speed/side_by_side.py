@@ -17,6 +17,9 @@ these agree.
         --a "build/revsph run cases/perturbed_box.toml --steps 50" \\
         --b "/tmp/revsph_old run cases/perturbed_box.toml --steps 50"
 
+--with-output runs each command with its output (snapshots, time series) in
+a fresh temporary folder instead of --no-output, for the cost of writing.
+
 The sponge's cost (buffered against discarded bits) on the baseline:
     --a "build/revsph run cases/trex_baseline.toml --steps 400 --set initial.relaxation_steps=0"
     --b "build/revsph run cases/trex_baseline.toml --steps 400 --set initial.relaxation_steps=0 --set sponge.reversible=false"
@@ -26,12 +29,15 @@ import json
 import shlex
 import statistics
 import subprocess
+import tempfile
 import time
 
 
-def run(command):
+def run(command, with_output=False):
     start = time.perf_counter()
-    out = subprocess.run(shlex.split(command) + ["--json", "--no-output"], capture_output=True, text=True, check=True)
+    with tempfile.TemporaryDirectory(prefix="side_by_side_") as folder:
+        output = ["--out", folder] if with_output else ["--no-output"]
+        out = subprocess.run(shlex.split(command) + ["--json"] + output, capture_output=True, text=True, check=True)
     elapsed = time.perf_counter() - start
     summary = json.loads(out.stdout.strip().splitlines()[-1])
     # bytes: the process's peak; on several ranks the largest and smallest rank's
@@ -45,13 +51,14 @@ def main():
     p.add_argument("--a", required=True)
     p.add_argument("--b", required=True)
     p.add_argument("--rounds", type=int, default=3)
+    p.add_argument("--with-output", action="store_true", help="write each run's output (in a temporary folder)")
     args = p.parse_args()
     results = {"a": [], "b": []}
     hashes = {"a": set(), "b": set()}
     for round_index in range(args.rounds):
         order = ("a", "b") if round_index % 2 == 0 else ("b", "a")
         for name in order:
-            seconds, rate, state_hash, elapsed, memory = run(getattr(args, name))
+            seconds, rate, state_hash, elapsed, memory = run(getattr(args, name), args.with_output)
             results[name].append((seconds, rate, elapsed, memory))
             hashes[name].add(state_hash)
     report = {}

@@ -179,6 +179,14 @@ public:
   virtual double time() const = 0; // s, signed: reversed steps count back
   virtual int direction() const = 0;
   virtual StateRecord export_state() = 0;
+  // export_state in parts, for a snapshot written piece by piece: the
+  // record without particle rows (size() 0; the counters, the conveyor's
+  // calibration, the damped steps), and the rows of the ids [first, end)
+  // into `piece` (row i is id first + i; its other fields untouched). The
+  // rows read the whole state as export_state does: held on rank 0 (read
+  // there), or else gathered onto every rank.
+  virtual StateRecord export_header() = 0;
+  virtual void export_rows(std::size_t first, std::size_t end, StateRecord& piece) = 0;
   // The whole state on rank 0, for reads by rank 0 alone (its output):
   // hold_whole_on_root is collective on several ranks and gathers a split
   // state onto rank 0 (with its forces), the other ranks keeping their

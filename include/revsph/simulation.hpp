@@ -117,6 +117,8 @@ public:
   double time() const override { return static_cast<double>(signed_steps_) * dt_; }
   int direction() const override { return direction_; }
   StateRecord export_state() override;
+  StateRecord export_header() override;
+  void export_rows(std::size_t first, std::size_t end, StateRecord& piece) override;
   void import_state(const StateRecord& record) override;
   void hold_whole_on_root() override;
   void release_whole() override;

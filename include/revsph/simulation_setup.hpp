@@ -272,9 +272,9 @@ void Simulation<Dim, Number>::relax(long long steps, double damping) {
 }
 
 template <int Dim, class Number>
-StateRecord Simulation<Dim, Number>::export_state() {
-  if (whole_held_ == 0) gather_split(true);
+StateRecord Simulation<Dim, Number>::export_header() {
   StateRecord record;
+  record.dimension = Dim;
   record.width = info_.lattice.width;
   record.quanta = info_.lattice.quanta;
   record.steps = steps_;
@@ -282,9 +282,27 @@ StateRecord Simulation<Dim, Number>::export_state() {
   record.direction = direction_;
   record.energy_reference = energy_watch_.reference;
   record.energy_scale = energy_watch_.scale;
-  export_particles(state_, forces_, scene_, record);
+  record.density_is_state = state_.continuity;
   record.conveyor = atmosphere_.walls.calibration();
-  atmosphere_.reversible_damping.export_buffers(state_, state_.slots_by_id(), record);
+  record.damped_particle_steps = atmosphere_.reversible_damping.damped_particle_steps();
+  return record;
+}
+
+template <int Dim, class Number>
+void Simulation<Dim, Number>::export_rows(std::size_t first, std::size_t end, StateRecord& piece) {
+  if (whole_held_ == 0) gather_split(true);
+  export_particles(state_, forces_, scene_, piece, first, end);
+  const auto slot = state_.slots_by_id();
+  end = std::min(end, slot.size());
+  first = std::min(first, end);
+  atmosphere_.reversible_damping.export_buffers(state_, slot.subspan(first, end - first), piece);
+}
+
+template <int Dim, class Number>
+StateRecord Simulation<Dim, Number>::export_state() {
+  if (whole_held_ == 0) gather_split(true);
+  StateRecord record = export_header();
+  export_rows(0, state_.size(), record);
   return record;
 }
 

@@ -7,20 +7,26 @@
 #include "revsph/lattice_state.hpp"
 #include "revsph/math.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <type_traits>
 
 namespace revsph {
 
-// The particles' part of the record (the stepper adds its counters). The
-// impulses must be valid: the density counts are those of the current q.
+// The particles' part of the record (the stepper adds its counters): the
+// rows of the ids [first, end), the whole state by default (record row i is
+// id first + i). The impulses must be valid: the density counts are those
+// of the current q.
 template <int Dim, class Number>
 void export_particles(LatticeState<Dim, Number>& state, const Forces<Dim, Number>& forces, const Scene& scene,
-                      StateRecord& record) {
+                      StateRecord& record, std::size_t first = 0, std::size_t end = std::size_t(-1)) {
   using Traits = NumberTraits<Number>;
   const auto& particles = state.particles;
-  const auto slot = state.slots_by_id();
+  const auto all_slots = state.slots_by_id();
+  end = std::min(end, all_slots.size());
+  first = std::min(first, end);
+  const auto slot = all_slots.subspan(first, end - first);
   const std::size_t count = slot.size();
   record.dimension = Dim;
   record.id.resize(count);
@@ -50,31 +56,31 @@ void export_particles(LatticeState<Dim, Number>& state, const Forces<Dim, Number
   // has no gamma, and takes that of air, 1.4.
   const double gamma = forces.eos.type == EosType::ideal_gas ? forces.eos.gamma : 1.4;
   const double kappa = (gamma - 1.0) / gamma;
-  for (std::size_t id = 0; id < count; ++id) {
-    const std::uint32_t a = slot[id];
-    record.id[id] = particles.id[a];
-    record.kind[id] = static_cast<std::uint8_t>(particles.kind[a]);
-    record.mass[id] = particles.mass[a];
-    record.constant[id] = particles.eos_constant[a];
+  for (std::size_t row = 0; row < count; ++row) {
+    const std::uint32_t a = slot[row];
+    record.id[row] = particles.id[a];
+    record.kind[row] = static_cast<std::uint8_t>(particles.kind[a]);
+    record.mass[row] = particles.mass[a];
+    record.constant[row] = particles.eos_constant[a];
     const double rho = state.density_of(a);
-    record.density[id] = rho;
-    record.pressure[id] = forces.pressure_of(state, a, rho);
+    record.density[row] = rho;
+    record.pressure[row] = forces.pressure_of(state, a, rho);
     if (gas) {
-      record.temperature[id] = record.pressure[id] / (rho * scene.gas_constant);
-      record.potential_temperature[id] =
-          record.temperature[id] * math::power(scene.reference_pressure / record.pressure[id], kappa);
+      record.temperature[row] = record.pressure[row] / (rho * scene.gas_constant);
+      record.potential_temperature[row] =
+          record.temperature[row] * math::power(scene.reference_pressure / record.pressure[row], kappa);
     }
     for (int axis = 0; axis < Dim; ++axis) {
       const Number& q = particles.position[axis][a];
       const Number& p = particles.momentum[axis][a];
-      record.x[axis][id] = state.box_lower[axis] + Traits::to_double(q) * state.position_quantum;
-      record.v[axis][id] = Traits::to_double(p) * state.momentum_quantum / particles.mass[a];
+      record.x[axis][row] = state.box_lower[axis] + Traits::to_double(q) * state.position_quantum;
+      record.v[axis][row] = Traits::to_double(p) * state.momentum_quantum / particles.mass[a];
       if constexpr (Traits::is_lattice) {
-        record.position[axis][id] = Traits::widen(q);
-        record.momentum[axis][id] = Traits::widen(p);
+        record.position[axis][row] = Traits::widen(q);
+        record.momentum[axis][row] = Traits::widen(p);
       } else {
-        record.position_real[axis][id] = Traits::to_double(q);
-        record.momentum_real[axis][id] = Traits::to_double(p);
+        record.position_real[axis][row] = Traits::to_double(q);
+        record.momentum_real[axis][row] = Traits::to_double(p);
       }
     }
   }

@@ -93,11 +93,12 @@ bool drive(RunContext& context, long long steps, const std::string& label, long 
     std::optional<WholeStateOnRoot> whole;
     if (at_snapshot && output.writes_anywhere) whole.emplace(engine);
     if (at_snapshot && output.enabled()) {
-      if (done < steps) output.snapshot(engine);
-      if (reversal && reversal->enabled) {
-        // The snapshot just written already holds the state; export only at the leg's end.
-        const StateRecord exported = done < steps ? StateRecord{} : engine.export_state();
-        const StateRecord& state = done < steps ? output.last_state() : exported;
+      const bool check_reversal = reversal && reversal->enabled;
+      StateRecord state; // the whole record, for the reversal check only
+      if (done < steps) output.snapshot(engine, "", check_reversal ? &state : nullptr);
+      if (check_reversal) {
+        // The snapshot just written leaves its record; at the leg's end there is none.
+        if (done == steps) state = engine.export_state();
         if (reversal->recording) {
           reversal->positions[state.signed_steps] = positions_of(state, dq);
         } else if (auto found = reversal->positions.find(state.signed_steps); found != reversal->positions.end()) {
@@ -309,7 +310,7 @@ bool roundtrip_legs(RunContext& context, long long steps, bool backward_first, l
   record.dissipation_turn = engine.dissipation();
   if (context.output->writes_anywhere) { // snapshot is collective; rank 0 writes and draws
     record.turn_snapshot = context.output->snapshot(engine, "turn");
-    record.picture = context.output->picture(context.output->last_state());
+    record.picture = context.output->picture_of_snapshot(record.turn_snapshot);
   }
   reversal.recording = false;
   if (!backward_first) engine.flip_momenta();

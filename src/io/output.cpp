@@ -85,7 +85,7 @@ RunOutput::RunOutput(const Scene& scene, std::string directory, const Snapshot* 
   }
 }
 
-SnapshotMetadata snapshot_metadata(const Scene& scene, Engine& engine, const StateRecord& state, const std::string& run_id) {
+SnapshotMetadata snapshot_metadata(const Scene& scene, Engine& engine, const std::string& run_id) {
   SnapshotMetadata meta;
   meta.case_name = scene.name;
   meta.scene_source = scene.source_path;
@@ -94,7 +94,7 @@ SnapshotMetadata snapshot_metadata(const Scene& scene, Engine& engine, const Sta
   meta.program_version = REVSPH_VERSION;
   meta.git_commit = REVSPH_GIT_COMMIT;
   meta.phase_space_hash = hex64(engine.phase_space_hash());
-  meta.state_hash = hex64(state_hash_of(state, engine.phase_space_hash(), engine.info().dt, scene.canonical_text));
+  meta.state_hash = hex64(engine.state_hash());
   meta.run_id = run_id;
   meta.time = engine.time();
   meta.dt = engine.info().dt;
@@ -102,11 +102,8 @@ SnapshotMetadata snapshot_metadata(const Scene& scene, Engine& engine, const Sta
   return meta;
 }
 
-SnapshotMetadata RunOutput::metadata(Engine& engine, const StateRecord& state) const {
-  return snapshot_metadata(scene_, engine, state, run_id_);
-}
 
-std::string RunOutput::snapshot(Engine& engine, const std::string& tag) {
+std::string RunOutput::snapshot(Engine& engine, const std::string& tag, StateRecord* keep) {
   if (!writes_anywhere) return "";
   const WholeStateOnRoot whole(engine); // collective: every rank calls snapshot, rank 0 writes
   if (!enabled()) return "";
@@ -114,11 +111,25 @@ std::string RunOutput::snapshot(Engine& engine, const std::string& tag) {
   std::snprintf(name, sizeof name, "_%09lld", engine.steps_done());
   const std::string file = scene_.name + name + (tag.empty() ? "" : "_" + tag) + ".h5";
   const std::string path = (std::filesystem::path(directory_) / file).string();
-  last_state_ = engine.export_state();
-  write_snapshot(path, last_state_, metadata(engine, last_state_));
+  const SnapshotMetadata metadata = snapshot_metadata(scene_, engine, run_id_);
+  const StateRecord header = engine.export_header();
+  const std::size_t particles = static_cast<std::size_t>(engine.info().fluid_particles + engine.info().wall_particles);
+  if (keep || header.width == Width::double_double) {
+    StateRecord whole = engine.export_state();
+    write_snapshot(path, whole, metadata);
+    if (keep) *keep = std::move(whole);
+  } else {
+    StateRecord piece;
+    const SnapshotRows rows{snapshot_piece_rows, [&](std::size_t first, std::size_t end) -> const StateRecord& {
+                              engine.export_rows(first, end, piece);
+                              return piece;
+                            }};
+    write_snapshot(path, header, particles, rows, metadata);
+  }
   series_.erase(std::remove_if(series_.begin(), series_.end(), [&](const SeriesEntry& e) { return e.file == file; }), series_.end());
-  series_.push_back({file, engine.steps_done(), engine.time(), last_state_.size()});
+  series_.push_back({file, engine.steps_done(), engine.time(), particles});
   last_snapshot_ = path;
+  last_snapshot_steps_ = engine.steps_done();
   write_series();
   return path;
 }
@@ -191,21 +202,42 @@ std::string RunOutput::finish(Engine& engine, bool draw) {
   if (!enabled()) return "";
   write_timeseries();
   write_series();
-  if (!draw || last_snapshot_.empty() || last_state_.steps != engine.steps_done()) return "";
-  return picture(last_state_);
+  if (!draw || last_snapshot_.empty() || last_snapshot_steps_ != engine.steps_done()) return "";
+  return picture_of_snapshot(last_snapshot_);
+}
+
+std::string RunOutput::picture_of_snapshot(const std::string& path) {
+  if (!enabled()) return "";
+  StateRecord counters; // the snapshot's dimension and steps, with its first row
+  read_fields_in_pieces(path, 1, [&](const StateRecord& piece) {
+    counters = piece;
+    return false;
+  });
+  const PictureRows rows = [&](const std::function<void(const StateRecord&)>& visit) {
+    read_fields_in_pieces(path, snapshot_piece_rows, [&](const StateRecord& piece) {
+      visit(piece);
+      return true;
+    });
+  };
+  return draw(rows, counters.dimension, counters.steps, counters.signed_steps);
 }
 
 std::string RunOutput::picture(const StateRecord& state) {
   if (!enabled()) return "";
+  const PictureRows rows = [&](const std::function<void(const StateRecord&)>& visit) { visit(state); };
+  return draw(rows, state.dimension, state.steps, state.signed_steps);
+}
+
+std::string RunOutput::draw(const PictureRows& rows, int dimension, long long steps, long long signed_steps) const {
   char name[64];
-  std::snprintf(name, sizeof name, "_%09lld_", state.steps);
+  std::snprintf(name, sizeof name, "_%09lld_", steps);
   const std::string path =
       (std::filesystem::path(directory_) / (scene_.name + name + scene_.picture_field + ".png")).string();
   PictureFrame frame = picture_frame(scene_);
   // u - U against the flow the gas is driven to at this time (a ramped start).
-  const double time = static_cast<double>(state.signed_steps) * scene_.time_step();
+  const double time = static_cast<double>(signed_steps) * scene_.time_step();
   frame.flow = frame.flow.at_fraction(FlowRamp{scene_.flow_ramp_time}.fraction(time));
-  write_picture(path, state, scene_.picture_field, frame);
+  write_picture(path, rows, dimension, scene_.picture_field, frame);
   return path;
 }
 

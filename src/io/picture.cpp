@@ -209,15 +209,17 @@ Rgb diverging(double t) {
 
 // The colour range over the fluid particles in the frame (signed fields:
 // symmetric about 0).
-std::pair<double, double> colour_range(const StateRecord& state, const std::string& field, const PictureFrame& frame) {
+std::pair<double, double> colour_range(const PictureRows& rows, const std::string& field, const PictureFrame& frame) {
   double low = INFINITY, high = -INFINITY;
-  for (std::size_t i = 0; i < state.size(); ++i) {
-    if (state.kind[i] != 0 && field != "kind") continue;
-    if (state.x[0][i] < frame.lower[0] || state.x[0][i] > frame.upper[0]) continue;
-    const double value = field_value(state, field, i, frame.flow);
-    low = std::min(low, value);
-    high = std::max(high, value);
-  }
+  rows([&](const StateRecord& state) {
+    for (std::size_t i = 0; i < state.size(); ++i) {
+      if (state.kind[i] != 0 && field != "kind") continue;
+      if (state.x[0][i] < frame.lower[0] || state.x[0][i] > frame.upper[0]) continue;
+      const double value = field_value(state, field, i, frame.flow);
+      low = std::min(low, value);
+      high = std::max(high, value);
+    }
+  });
   if (signed_field(field)) {
     const double largest = std::max(std::fabs(low), std::fabs(high));
     low = -largest;
@@ -266,15 +268,10 @@ struct Plot {
   bool shows(double x) const { return x >= frame.lower[0] && x <= frame.upper[0]; }
 };
 
-// Every particle in the frame as a dot about the particle spacing across
-// (the frame's area per particle in it); walls grey unless drawn by kind.
+// The particles of one piece of rows, each a dot of the given radii.
 template <class Colour>
-void draw_particles(Canvas& canvas, const Plot& plot, const StateRecord& state, const std::string& field, Colour&& colour_of) {
-  double count = 0;
-  for (std::size_t i = 0; i < state.size(); ++i) count += plot.shows(state.x[0][i]);
-  const double spacing = std::sqrt(plot.span_x() * plot.span_y() / std::max(1.0, count));
-  const int radius_x = std::max(0, static_cast<int>(std::ceil(0.5 * spacing / plot.span_x() * plot.width - 0.5)));
-  const int radius_y = std::max(0, static_cast<int>(std::ceil(0.5 * spacing / plot.span_y() * plot.height - 0.5)));
+void draw_piece(Canvas& canvas, const Plot& plot, const StateRecord& state, const std::string& field, Colour&& colour_of,
+                int radius_x, int radius_y) {
   for (std::size_t i = 0; i < state.size(); ++i) {
     if (!plot.shows(state.x[0][i])) continue;
     const bool wall = state.kind[i] != 0;
@@ -286,6 +283,20 @@ void draw_particles(Canvas& canvas, const Plot& plot, const StateRecord& state, 
       }
     }
   }
+}
+
+// Every particle in the frame as a dot about the particle spacing across
+// (the frame's area per particle in it); walls grey unless drawn by kind.
+template <class Colour>
+void draw_particles(Canvas& canvas, const Plot& plot, const PictureRows& rows, const std::string& field, Colour&& colour_of) {
+  double count = 0;
+  rows([&](const StateRecord& state) {
+    for (std::size_t i = 0; i < state.size(); ++i) count += plot.shows(state.x[0][i]);
+  });
+  const double spacing = std::sqrt(plot.span_x() * plot.span_y() / std::max(1.0, count));
+  const int radius_x = std::max(0, static_cast<int>(std::ceil(0.5 * spacing / plot.span_x() * plot.width - 0.5)));
+  const int radius_y = std::max(0, static_cast<int>(std::ceil(0.5 * spacing / plot.span_y() * plot.height - 0.5)));
+  rows([&](const StateRecord& state) { draw_piece(canvas, plot, state, field, colour_of, radius_x, radius_y); });
 }
 
 // The border, ticks with their values (m, or km for extents of 10 km and
@@ -340,6 +351,12 @@ void draw_colour_bar(Canvas& canvas, const Plot& plot, double low, double high, 
 
 std::pair<double, double> write_picture(const std::string& path, const StateRecord& state, const std::string& field,
                                         const PictureFrame& frame) {
+  return write_picture(path, [&](const std::function<void(const StateRecord&)>& visit) { visit(state); }, state.dimension,
+                       field, frame);
+}
+
+std::pair<double, double> write_picture(const std::string& path, const PictureRows& rows, int dimension,
+                                        const std::string& field, const PictureFrame& frame) {
   if (!is_picture_field(field)) throw std::invalid_argument("unknown picture field '" + field + "' (" + picture_fields() + ")");
   const double span_x = frame.upper[0] - frame.lower[0];
   const double span_y = frame.upper[1] - frame.lower[1];
@@ -347,13 +364,13 @@ std::pair<double, double> write_picture(const std::string& path, const StateReco
   const int plot_height = std::clamp(static_cast<int>(plot_width * frame.exaggeration * span_y / span_x), 100, 1600);
   const Plot plot{frame, 70, 24, plot_width, plot_height};
   Canvas canvas(plot.left + plot_width + 130, plot.top + plot_height + 40);
-  const auto [low, high] = colour_range(state, field, frame);
+  const auto [low, high] = colour_range(rows, field, frame);
   const auto colour_of = [&, low = low, high = high](double value) {
     const double t = (value - low) / (high - low);
     return signed_field(field) ? diverging(t) : colour(t);
   };
-  draw_particles(canvas, plot, state, field, colour_of);
-  draw_axes(canvas, plot, state.dimension);
+  draw_particles(canvas, plot, rows, field, colour_of);
+  draw_axes(canvas, plot, dimension);
   draw_colour_bar(canvas, plot, low, high, signed_field(field), colour_of);
   // Title: the field and what the picture really shows once its height is clamped.
   const double exaggeration = (plot_height / span_y) / (plot_width / span_x);

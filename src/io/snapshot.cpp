@@ -1,8 +1,13 @@
 #include "revsph/io/snapshot.hpp"
 #include "revsph/scene.hpp"
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdio>
+#include <deque>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <hdf5.h>
 #include <stdexcept>
@@ -92,51 +97,100 @@ void attribute_double(hid_t object, const char* name, double value) {
   attribute_number(object, name, H5T_NATIVE_DOUBLE, &value, 1);
 }
 
+// A dataset of `rows` x `columns` (one dimension when columns is 1),
+// written a piece of rows at a time.
+class RowDataset {
+public:
+  RowDataset(hid_t group, const char* name, hid_t memory_type, hid_t file_type, hsize_t rows, hsize_t columns,
+             const char* units)
+      : name_(name), memory_type_(memory_type), columns_(columns),
+        set_(create(group, name, file_type, rows, columns), H5Dclose) {
+    if (units) attribute_string(set_, "units", units);
+  }
+  // Rows [first, first + count) from `values` (count x columns, row-major).
+  template <class T>
+  void write(hsize_t first, hsize_t count, const T* values) {
+    if (count == 0) return;
+    const int rank = columns_ == 1 ? 1 : 2;
+    const hsize_t start[2] = {first, 0}, size[2] = {count, columns_};
+    Handle file_space(check_id(H5Dget_space(set_), "space"), H5Sclose);
+    check(H5Sselect_hyperslab(file_space, H5S_SELECT_SET, start, nullptr, size, nullptr), name_);
+    Handle memory_space(check_id(H5Screate_simple(rank, size, nullptr), "space"), H5Sclose);
+    check(H5Dwrite(set_, memory_type_, memory_space, file_space, H5P_DEFAULT, values), name_);
+  }
+  template <class T>
+  void write(hsize_t first, const std::vector<T>& values) {
+    write(first, values.size() / columns_, values.data());
+  }
+
+private:
+  static hid_t create(hid_t group, const char* name, hid_t file_type, hsize_t rows, hsize_t columns) {
+    const hsize_t dims[2] = {rows, columns};
+    Handle space(check_id(H5Screate_simple(columns == 1 ? 1 : 2, dims, nullptr), "space"), H5Sclose);
+    return check_id(H5Dcreate2(group, name, file_type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), name);
+  }
+  const char* name_;
+  hid_t memory_type_;
+  hsize_t columns_;
+  Handle set_;
+};
+
+// A byte dataset of a length not known in advance, appended to piece by
+// piece (chunked, extendible).
+class AppendedBytes {
+public:
+  AppendedBytes(hid_t group, const char* name, const char* units) : name_(name), set_(create(group, name), H5Dclose) {
+    attribute_string(set_, "units", units);
+  }
+  void append(const std::vector<std::uint8_t>& bytes) {
+    if (bytes.empty()) return;
+    const hsize_t first = size_, count = bytes.size();
+    size_ += count;
+    check(H5Dset_extent(set_, &size_), name_);
+    Handle file_space(check_id(H5Dget_space(set_), "space"), H5Sclose);
+    check(H5Sselect_hyperslab(file_space, H5S_SELECT_SET, &first, nullptr, &count, nullptr), name_);
+    Handle memory_space(check_id(H5Screate_simple(1, &count, nullptr), "space"), H5Sclose);
+    check(H5Dwrite(set_, H5T_NATIVE_UINT8, memory_space, file_space, H5P_DEFAULT, bytes.data()), name_);
+  }
+  hsize_t size() const { return size_; }
+
+private:
+  static hid_t create(hid_t group, const char* name) {
+    const hsize_t dims = 0, most = H5S_UNLIMITED, chunk = hsize_t(1) << 16;
+    Handle space(check_id(H5Screate_simple(1, &dims, &most), "space"), H5Sclose);
+    Handle properties(check_id(H5Pcreate(H5P_DATASET_CREATE), "properties"), H5Pclose);
+    check(H5Pset_chunk(properties, 1, &chunk), name);
+    return check_id(H5Dcreate2(group, name, H5T_STD_U8LE, space, H5P_DEFAULT, properties, H5P_DEFAULT), name);
+  }
+  const char* name_;
+  Handle set_;
+  hsize_t size_ = 0;
+};
+
+// A whole dataset at once (the conveyor's tables).
 template <class T>
 void dataset(hid_t group, const char* name, hid_t memory_type, hid_t file_type, const std::vector<T>& values,
              hsize_t rows, hsize_t columns, const char* units) {
-  hsize_t dims[2] = {rows, columns};
-  Handle space(check_id(H5Screate_simple(columns == 1 ? 1 : 2, dims, nullptr), "space"), H5Sclose);
-  Handle set(check_id(H5Dcreate2(group, name, file_type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), name), H5Dclose);
-  if (rows > 0) check(H5Dwrite(set, memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), name);
-  if (units) attribute_string(set, "units", units);
+  RowDataset set(group, name, memory_type, file_type, rows, columns, units);
+  set.write(0, rows, values.data());
 }
 
 // Interleaves per-axis columns into a row-major (rows, columns) array.
 template <class T, class Source>
-std::vector<T> rows_of(std::size_t rows, int columns, int used, Source&& source) {
-  std::vector<T> out(rows * columns, T(0));
+void rows_of(std::vector<T>& out, std::size_t rows, int columns, int used, Source&& source) {
+  out.assign(rows * columns, T(0));
   for (std::size_t i = 0; i < rows; ++i) {
     for (int axis = 0; axis < used; ++axis) out[i * columns + axis] = source(axis, i);
   }
-  return out;
 }
 
-// The reversible sponge's buffers, by id: each a little-endian byte string,
-// concatenated, with n + 1 offsets into the bytes.
-void write_buffers(hid_t group, const char* bytes_name, const char* offsets_name, const std::vector<InformationBuffer>& buffers) {
-  std::vector<std::uint8_t> bytes;
-  std::vector<std::uint64_t> offsets{0};
-  offsets.reserve(buffers.size() + 1);
-  for (const InformationBuffer& buffer : buffers) {
-    const std::vector<std::uint8_t> own = buffer.to_bytes();
-    bytes.insert(bytes.end(), own.begin(), own.end());
-    offsets.push_back(bytes.size());
-  }
-  dataset(group, bytes_name, H5T_NATIVE_UINT8, H5T_STD_U8LE, bytes, bytes.size(), 1, "little-endian unsigned integers");
-  dataset(group, offsets_name, H5T_NATIVE_UINT64, H5T_STD_U64LE, offsets, offsets.size(), 1, "byte offsets, n + 1");
-}
-
-void write_sponge_buffers(hid_t file, const StateRecord& state) {
-  Handle group(check_id(H5Gcreate2(file, "sponge", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "sponge"), H5Gclose);
-  write_buffers(group, "buffer_x", "buffer_x_offsets", state.sponge_buffer_x);
-  write_buffers(group, "buffer_z", "buffer_z_offsets", state.sponge_buffer_z);
-  attribute_int(group, "damped_particle_steps", state.damped_particle_steps);
+Handle group_named(hid_t file, const char* name) {
+  return Handle(check_id(H5Gcreate2(file, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), name), H5Gclose);
 }
 
 // The file's attributes: what the snapshot is, the scene and program that
 // wrote it, and the lattice, step and time to continue from.
-void write_attributes(hid_t file, const StateRecord& state, const SnapshotMetadata& metadata) {
+void write_attributes(hid_t file, const StateRecord& state, std::size_t particles, const SnapshotMetadata& metadata) {
   attribute_string(file, "format", "revsph-snapshot");
   attribute_int(file, "format_version", snapshot_format_version);
   attribute_string(file, "case", metadata.case_name);
@@ -150,7 +204,8 @@ void write_attributes(hid_t file, const StateRecord& state, const SnapshotMetada
   attribute_int(file, "density_is_state", state.density_is_state ? 1 : 0);
   attribute_string(file, "run_id", metadata.run_id);
   // double_double values are stored rounded to double: the engine's hash
-  // (over both halves) cannot be recomputed from them, this one can.
+  // (over both halves) cannot be recomputed from them, this one can (the
+  // record is then whole: write_snapshot from rows refuses this width).
   if (state.width == Width::double_double) attribute_string(file, "stored_state_hash", hex64(phase_space_hash(state)));
   attribute_int(file, "dimension", state.dimension);
   attribute_string(file, "lattice_width", width_name(state.width));
@@ -162,82 +217,164 @@ void write_attributes(hid_t file, const StateRecord& state, const SnapshotMetada
   attribute_int(file, "direction", state.direction);
   attribute_double(file, "energy_reference", state.energy_reference);
   attribute_double(file, "energy_scale", state.energy_scale);
-  attribute_int(file, "particles", static_cast<long long>(state.size()));
+  attribute_int(file, "particles", static_cast<long long>(particles));
   attribute_double(file, "time", metadata.time);
   attribute_double(file, "dt", metadata.dt);
   attribute_number(file, "box_lower", H5T_NATIVE_DOUBLE, metadata.box_lower.data(), 3);
 }
 
-// /state: the exact positions and momenta, (n, dim) each.
-void write_state_group(hid_t file, const StateRecord& state) {
-  const std::size_t n = state.size();
-  const int dim = state.dimension;
-  Handle state_group(check_id(H5Gcreate2(file, "state", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "state"), H5Gclose);
-  if (is_floating(state.width)) {
-    auto q = rows_of<double>(n, dim, dim, [&](int a, std::size_t i) { return state.position_real[a][i]; });
-    auto p = rows_of<double>(n, dim, dim, [&](int a, std::size_t i) { return state.momentum_real[a][i]; });
-    dataset(state_group, "position", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, q, n, dim, "m from box_lower");
-    dataset(state_group, "momentum", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, p, n, dim, "kg m/s");
-  } else if (width_bits(state.width) <= 64) {
-    auto q = rows_of<std::int64_t>(n, dim, dim, [&](int a, std::size_t i) { return static_cast<std::int64_t>(state.position[a][i]); });
-    auto p = rows_of<std::int64_t>(n, dim, dim, [&](int a, std::size_t i) { return static_cast<std::int64_t>(state.momentum[a][i]); });
-    dataset(state_group, "position", H5T_NATIVE_INT64, H5T_STD_I64LE, q, n, dim, "dq = 2^position_quantum_exponent m, from box_lower");
-    dataset(state_group, "momentum", H5T_NATIVE_INT64, H5T_STD_I64LE, p, n, dim, "dp = 2^momentum_quantum_exponent kg m/s");
-  } else {
-    // 128-bit values as a signed high and an unsigned low 64-bit column.
-    auto high = [](int128 v) { return static_cast<std::int64_t>(v >> 64); };
-    auto low = [](int128 v) { return static_cast<std::uint64_t>(v); };
-    dataset(state_group, "position_high", H5T_NATIVE_INT64, H5T_STD_I64LE,
-            rows_of<std::int64_t>(n, dim, dim, [&](int a, std::size_t i) { return high(state.position[a][i]); }), n, dim, nullptr);
-    dataset(state_group, "position_low", H5T_NATIVE_UINT64, H5T_STD_U64LE,
-            rows_of<std::uint64_t>(n, dim, dim, [&](int a, std::size_t i) { return low(state.position[a][i]); }), n, dim, nullptr);
-    dataset(state_group, "momentum_high", H5T_NATIVE_INT64, H5T_STD_I64LE,
-            rows_of<std::int64_t>(n, dim, dim, [&](int a, std::size_t i) { return high(state.momentum[a][i]); }), n, dim, nullptr);
-    dataset(state_group, "momentum_low", H5T_NATIVE_UINT64, H5T_STD_U64LE,
-            rows_of<std::uint64_t>(n, dim, dim, [&](int a, std::size_t i) { return low(state.momentum[a][i]); }), n, dim, nullptr);
+// The particle datasets of a snapshot, in id order, written a piece of
+// rows at a time:
+//   /state      the exact positions and momenta, (n, dim) each (128-bit
+//               values as a signed high and an unsigned low 64-bit column);
+//   /particles  ids, kinds and the per-particle constants;
+//   /sponge     the dissipation buffers by id, each a little-endian byte
+//               string, concatenated, with n + 1 offsets into the bytes;
+//   /fields     for viewing: x and v always with 3 columns (z = 0 in 2D) for XDMF.
+// Which of them a state has (a gas's T and theta, the buffers) is read
+// from the first piece.
+class ParticleDatasets {
+public:
+  ParticleDatasets(hid_t file, const StateRecord& header, const StateRecord& first_piece, std::size_t particles)
+      : dimension_(header.dimension), width_(header.width), state_(group_named(file, "state")),
+        particles_(group_named(file, "particles")), fields_(group_named(file, "fields")) {
+    const hsize_t n = particles, dim = static_cast<hsize_t>(dimension_);
+    if (is_floating(width_)) {
+      add(state_group(), "position", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, dim, "m from box_lower");
+      add(state_group(), "momentum", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, dim, "kg m/s");
+    } else if (width_bits(width_) <= 64) {
+      add(state_group(), "position", H5T_NATIVE_INT64, H5T_STD_I64LE, n, dim, "dq = 2^position_quantum_exponent m, from box_lower");
+      add(state_group(), "momentum", H5T_NATIVE_INT64, H5T_STD_I64LE, n, dim, "dp = 2^momentum_quantum_exponent kg m/s");
+    } else {
+      add(state_group(), "position_high", H5T_NATIVE_INT64, H5T_STD_I64LE, n, dim, nullptr);
+      add(state_group(), "position_low", H5T_NATIVE_UINT64, H5T_STD_U64LE, n, dim, nullptr);
+      add(state_group(), "momentum_high", H5T_NATIVE_INT64, H5T_STD_I64LE, n, dim, nullptr);
+      add(state_group(), "momentum_low", H5T_NATIVE_UINT64, H5T_STD_U64LE, n, dim, nullptr);
+    }
+    add(particles_, "id", H5T_NATIVE_INT64, H5T_STD_I64LE, n, 1, nullptr);
+    add(particles_, "kind", H5T_NATIVE_UINT8, H5T_STD_U8LE, n, 1, "0 fluid, 1 wall");
+    add(particles_, "mass", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, 1, dimension_ == 2 ? "kg per m of depth" : "kg");
+    add(particles_, "constant", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, 1, "rho0 kg/m^3 (liquid) or K (ideal gas)");
+    if (!first_piece.sponge_buffer_x.empty()) {
+      sponge_.emplace(check_id(H5Gcreate2(file, "sponge", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "sponge"), H5Gclose);
+      buffer_bytes_[0].emplace(*sponge_, "buffer_x", "little-endian unsigned integers");
+      add(*sponge_, "buffer_x_offsets", H5T_NATIVE_UINT64, H5T_STD_U64LE, n + 1, 1, "byte offsets, n + 1");
+      buffer_bytes_[1].emplace(*sponge_, "buffer_z", "little-endian unsigned integers");
+      add(*sponge_, "buffer_z_offsets", H5T_NATIVE_UINT64, H5T_STD_U64LE, n + 1, 1, "byte offsets, n + 1");
+      attribute_int(*sponge_, "damped_particle_steps", header.damped_particle_steps);
+      const std::uint64_t zero = 0;
+      sets_[offsets_x].write(0, 1, &zero);
+      sets_[offsets_z].write(0, 1, &zero);
+    }
+    add(fields_, "x", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, 3, "m");
+    add(fields_, "v", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, 3, "m/s");
+    add(fields_, "speed", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, 1, "m/s");
+    add(fields_, "rho", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, 1, "kg/m^3");
+    add(fields_, "P", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, 1, "Pa");
+    gas_ = !first_piece.temperature.empty();
+    if (gas_) {
+      add(fields_, "T", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, 1, "K");
+      add(fields_, "theta", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, 1, "K");
+    }
+    add(fields_, "kind", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, 1, "0 fluid, 1 wall");
   }
-}
 
-// /particles: ids, kinds and the per-particle constants.
-void write_particles_group(hid_t file, const StateRecord& state) {
-  const std::size_t n = state.size();
-  Handle particles(check_id(H5Gcreate2(file, "particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "particles"), H5Gclose);
-  dataset(particles, "id", H5T_NATIVE_INT64, H5T_STD_I64LE, state.id, n, 1, nullptr);
-  dataset(particles, "kind", H5T_NATIVE_UINT8, H5T_STD_U8LE, state.kind, n, 1, "0 fluid, 1 wall");
-  dataset(particles, "mass", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, state.mass, n, 1, state.dimension == 2 ? "kg per m of depth" : "kg");
-  dataset(particles, "constant", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, state.constant, n, 1, "rho0 kg/m^3 (liquid) or K (ideal gas)");
-}
+  // The rows of `piece` as ids [first, first + piece.size()).
+  void write(const StateRecord& piece, std::size_t first) {
+    const std::size_t n = piece.size();
+    const int dim = dimension_;
+    std::size_t next = 0;
+    if (is_floating(width_)) {
+      rows_of(reals_, n, dim, dim, [&](int a, std::size_t i) { return piece.position_real[a][i]; });
+      sets_[next++].write(first, reals_);
+      rows_of(reals_, n, dim, dim, [&](int a, std::size_t i) { return piece.momentum_real[a][i]; });
+      sets_[next++].write(first, reals_);
+    } else if (width_bits(width_) <= 64) {
+      rows_of(integers_, n, dim, dim, [&](int a, std::size_t i) { return static_cast<std::int64_t>(piece.position[a][i]); });
+      sets_[next++].write(first, integers_);
+      rows_of(integers_, n, dim, dim, [&](int a, std::size_t i) { return static_cast<std::int64_t>(piece.momentum[a][i]); });
+      sets_[next++].write(first, integers_);
+    } else {
+      auto high = [](int128 v) { return static_cast<std::int64_t>(v >> 64); };
+      auto low = [](int128 v) { return static_cast<std::uint64_t>(v); };
+      for (const auto* values : {&piece.position, &piece.momentum}) {
+        rows_of(integers_, n, dim, dim, [&](int a, std::size_t i) { return high((*values)[a][i]); });
+        sets_[next++].write(first, integers_);
+        rows_of(unsigned_, n, dim, dim, [&](int a, std::size_t i) { return low((*values)[a][i]); });
+        sets_[next++].write(first, unsigned_);
+      }
+    }
+    sets_[next++].write(first, piece.id);
+    sets_[next++].write(first, piece.kind);
+    sets_[next++].write(first, piece.mass);
+    sets_[next++].write(first, piece.constant);
+    if (sponge_) {
+      write_buffers(0, piece.sponge_buffer_x, first);
+      write_buffers(1, piece.sponge_buffer_z, first);
+      next += 2;
+    }
+    rows_of(reals_, n, 3, dim, [&](int a, std::size_t i) { return piece.x[a][i]; });
+    sets_[next++].write(first, reals_);
+    rows_of(reals_, n, 3, dim, [&](int a, std::size_t i) { return piece.v[a][i]; });
+    sets_[next++].write(first, reals_);
+    reals_.assign(n, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      double s2 = 0;
+      for (int axis = 0; axis < dim; ++axis) s2 += piece.v[axis][i] * piece.v[axis][i];
+      reals_[i] = std::sqrt(s2);
+    }
+    sets_[next++].write(first, reals_);
+    sets_[next++].write(first, piece.density);
+    sets_[next++].write(first, piece.pressure);
+    if (gas_) {
+      sets_[next++].write(first, piece.temperature);
+      sets_[next++].write(first, piece.potential_temperature);
+    }
+    reals_.assign(piece.kind.begin(), piece.kind.end());
+    sets_[next++].write(first, reals_);
+  }
 
-// /fields, for viewing: x and v always with 3 columns (z = 0 in 2D) for XDMF.
-void write_fields_group(hid_t file, const StateRecord& state) {
-  const std::size_t n = state.size();
-  const int dim = state.dimension;
-  Handle fields(check_id(H5Gcreate2(file, "fields", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "fields"), H5Gclose);
-  dataset(fields, "x", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE,
-          rows_of<double>(n, 3, dim, [&](int a, std::size_t i) { return state.x[a][i]; }), n, 3, "m");
-  dataset(fields, "v", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE,
-          rows_of<double>(n, 3, dim, [&](int a, std::size_t i) { return state.v[a][i]; }), n, 3, "m/s");
-  std::vector<double> speed(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    double s2 = 0;
-    for (int axis = 0; axis < dim; ++axis) s2 += state.v[axis][i] * state.v[axis][i];
-    speed[i] = std::sqrt(s2);
+private:
+  hid_t state_group() const { return state_; }
+  void add(hid_t group, const char* name, hid_t memory_type, hid_t file_type, hsize_t rows, hsize_t columns, const char* units) {
+    sets_.emplace_back(group, name, memory_type, file_type, rows, columns, units);
+    if (std::string(name) == "buffer_x_offsets") offsets_x = sets_.size() - 1;
+    if (std::string(name) == "buffer_z_offsets") offsets_z = sets_.size() - 1;
   }
-  dataset(fields, "speed", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, speed, n, 1, "m/s");
-  dataset(fields, "rho", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, state.density, n, 1, "kg/m^3");
-  dataset(fields, "P", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, state.pressure, n, 1, "Pa");
-  if (!state.temperature.empty()) {
-    dataset(fields, "T", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, state.temperature, n, 1, "K");
-    dataset(fields, "theta", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, state.potential_temperature, n, 1, "K");
+  // The buffers of axis `which` (0 x, 1 z) of ids [first, first + n).
+  void write_buffers(int which, const std::vector<InformationBuffer>& buffers, std::size_t first) {
+    AppendedBytes& bytes = *buffer_bytes_[which];
+    std::vector<std::uint8_t> joined;
+    std::vector<std::uint64_t> offsets;
+    offsets.reserve(buffers.size());
+    std::uint64_t at = bytes.size();
+    for (const InformationBuffer& buffer : buffers) {
+      const std::vector<std::uint8_t> own = buffer.to_bytes();
+      joined.insert(joined.end(), own.begin(), own.end());
+      at += own.size();
+      offsets.push_back(at);
+    }
+    bytes.append(joined);
+    sets_[which == 0 ? offsets_x : offsets_z].write(first + 1, offsets);
   }
-  std::vector<double> kind_field(state.kind.begin(), state.kind.end());
-  dataset(fields, "kind", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, kind_field, n, 1, "0 fluid, 1 wall");
-}
+
+  int dimension_;
+  Width width_;
+  bool gas_ = false;
+  Handle state_, particles_, fields_;
+  std::optional<Handle> sponge_;
+  std::array<std::optional<AppendedBytes>, 2> buffer_bytes_;
+  std::deque<RowDataset> sets_; // in the order write() fills them
+  std::size_t offsets_x = 0, offsets_z = 0;
+  std::vector<double> reals_; // a piece's interleaved rows, kept between pieces
+  std::vector<std::int64_t> integers_;
+  std::vector<std::uint64_t> unsigned_;
+};
 
 // /conveyor: the conveyed walls' calibration (ConveyorTable), by id and by
 // layer x column.
 void write_conveyor(hid_t file, const ConveyorTable& table) {
-  Handle group(check_id(H5Gcreate2(file, "conveyor", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "conveyor"), H5Gclose);
+  Handle group = group_named(file, "conveyor");
   attribute_double(group, "column_spacing", table.spacing);
   attribute_int(group, "columns", static_cast<long long>(table.columns));
   const hsize_t n = table.row_of.size();
@@ -249,13 +386,40 @@ void write_conveyor(hid_t file, const ConveyorTable& table) {
           "rho0 kg/m^3 (liquid) or K (ideal gas)");
 }
 
-void write_contents(hid_t file, const StateRecord& state, const SnapshotMetadata& metadata) {
-  write_attributes(file, state, metadata);
-  write_state_group(file, state);
-  write_particles_group(file, state);
-  if (!state.sponge_buffer_x.empty()) write_sponge_buffers(file, state);
-  if (!state.conveyor.empty()) write_conveyor(file, state.conveyor);
-  write_fields_group(file, state);
+// Everything of a snapshot: the attributes, the particles' datasets from
+// `rows` in pieces of `piece_rows`, the conveyor's calibration.
+void write_contents(hid_t file, const StateRecord& header, std::size_t particles, const SnapshotRows& rows,
+                    const SnapshotMetadata& metadata) {
+  write_attributes(file, header, particles, metadata);
+  const std::size_t piece_rows = std::max<std::size_t>(1, rows.piece_rows);
+  const StateRecord* piece = &rows.rows(0, std::min(particles, piece_rows));
+  ParticleDatasets datasets(file, header, *piece, particles);
+  for (std::size_t first = 0; first < particles; first += piece_rows) {
+    const std::size_t end = std::min(particles, first + piece_rows);
+    if (first > 0) piece = &rows.rows(first, end);
+    if (piece->size() != end - first) throw std::logic_error("snapshot: a piece of rows of the wrong size");
+    datasets.write(*piece, first);
+  }
+  if (!header.conveyor.empty()) write_conveyor(file, header.conveyor);
+}
+
+void write_file(const std::string& path, const StateRecord& header, std::size_t particles, const SnapshotRows& rows,
+                const SnapshotMetadata& metadata) {
+  silence_hdf5();
+  const std::string temporary = temporary_name(path);
+  try {
+    Handle file(check_id(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "create"), H5Fclose);
+    write_contents(file, header, particles, rows, metadata);
+    check(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush");
+  } catch (const std::runtime_error& error) {
+    std::remove(temporary.c_str());
+    throw std::runtime_error(path + ": " + error.what());
+  }
+  fsync_path(temporary);
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+    std::remove(temporary.c_str());
+    throw std::runtime_error(path + ": cannot rename the temporary file into place");
+  }
 }
 
 // ---- reading ----
@@ -364,8 +528,17 @@ struct Reader {
     return static_cast<hsize_t>(points);
   }
 
+  // A whole (rows, columns) dataset.
   template <class T>
   std::vector<T> data(const char* name, hid_t memory_type, hsize_t rows, hsize_t columns) const {
+    std::vector<T> values;
+    data_rows(name, memory_type, rows, columns, 0, rows, values);
+    return values;
+  }
+  // Rows [first, first + count) of a (rows, columns) dataset, into `values`.
+  template <class T>
+  void data_rows(const char* name, hid_t memory_type, hsize_t rows, hsize_t columns, hsize_t first, hsize_t count,
+                 std::vector<T>& values) const {
     if (H5Lexists(file, name, H5P_DEFAULT) <= 0) fail(std::string("missing dataset ") + name);
     Handle set(H5Dopen2(file, name, H5P_DEFAULT), H5Dclose);
     if (set < 0) fail(std::string("cannot open dataset ") + name);
@@ -373,11 +546,15 @@ struct Reader {
     if (H5Sget_simple_extent_npoints(space) != static_cast<hssize_t>(rows * columns)) {
       fail(std::string("dataset ") + name + " has the wrong shape");
     }
-    std::vector<T> values(rows * columns);
-    if (rows * columns > 0 && H5Dread(set, memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0) {
+    values.resize(count * columns);
+    if (count == 0) return;
+    const int rank = columns == 1 ? 1 : 2;
+    const hsize_t start[2] = {first, 0}, size[2] = {count, columns};
+    Handle memory_space(H5Screate_simple(rank, size, nullptr), H5Sclose);
+    if (H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, size, nullptr) < 0 ||
+        H5Dread(set, memory_type, memory_space, space, H5P_DEFAULT, values.data()) < 0) {
       fail(std::string("cannot read dataset ") + name + " (truncated or corrupted file?)");
     }
-    return values;
   }
 };
 
@@ -400,21 +577,15 @@ void write_file_atomically(const std::string& path, const std::string& text) {
 }
 
 void write_snapshot(const std::string& path, const StateRecord& state, const SnapshotMetadata& metadata) {
-  silence_hdf5();
-  const std::string temporary = temporary_name(path);
-  try {
-    Handle file(check_id(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "create"), H5Fclose);
-    write_contents(file, state, metadata);
-    check(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush");
-  } catch (const std::runtime_error& error) {
-    std::remove(temporary.c_str());
-    throw std::runtime_error(path + ": " + error.what());
-  }
-  fsync_path(temporary);
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-    std::remove(temporary.c_str());
-    throw std::runtime_error(path + ": cannot rename the temporary file into place");
-  }
+  // The record is its own rows, in one piece.
+  const SnapshotRows rows{state.size(), [&](std::size_t, std::size_t) -> const StateRecord& { return state; }};
+  write_file(path, state, state.size(), rows, metadata);
+}
+
+void write_snapshot(const std::string& path, const StateRecord& header, std::size_t particles, const SnapshotRows& rows,
+                    const SnapshotMetadata& metadata) {
+  if (header.width == Width::double_double) throw std::logic_error("snapshot: double_double is written from a whole record");
+  write_file(path, header, particles, rows, metadata);
 }
 
 namespace {
@@ -579,6 +750,41 @@ std::vector<std::string> override_lines(const std::string& text) {
     if (!line.empty()) lines.push_back(line);
   }
   return lines;
+}
+
+void read_fields_in_pieces(const std::string& path, std::size_t piece_rows, const std::function<bool(const StateRecord&)>& visit) {
+  silence_hdf5();
+  if (H5Fis_hdf5(path.c_str()) <= 0) throw InputError(path + ": not an HDF5 file (truncated or corrupted?)");
+  Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  if (file < 0) throw InputError(path + ": cannot open as HDF5 (truncated or corrupted?)");
+  const Reader reader{path, file};
+  if (reader.text("format") != "revsph-snapshot") reader.fail("not a revsph snapshot (format attribute)");
+  StateRecord piece;
+  const hsize_t n = read_counters(reader, piece);
+  if (n == 0) { // one empty piece, for the counters
+    visit(piece);
+    return;
+  }
+  std::vector<double> x, v;
+  piece_rows = std::max<std::size_t>(1, piece_rows);
+  for (hsize_t first = 0; first < n; first += piece_rows) {
+    const hsize_t count = std::min<hsize_t>(piece_rows, n - first);
+    reader.data_rows("particles/id", H5T_NATIVE_INT64, n, 1, first, count, piece.id);
+    reader.data_rows("particles/kind", H5T_NATIVE_UINT8, n, 1, first, count, piece.kind);
+    reader.data_rows("fields/rho", H5T_NATIVE_DOUBLE, n, 1, first, count, piece.density);
+    reader.data_rows("fields/P", H5T_NATIVE_DOUBLE, n, 1, first, count, piece.pressure);
+    reader.data_rows("fields/x", H5T_NATIVE_DOUBLE, n, 3, first, count, x);
+    reader.data_rows("fields/v", H5T_NATIVE_DOUBLE, n, 3, first, count, v);
+    for (int axis = 0; axis < piece.dimension; ++axis) {
+      piece.x[axis].resize(count);
+      piece.v[axis].resize(count);
+      for (hsize_t i = 0; i < count; ++i) {
+        piece.x[axis][i] = x[i * 3 + axis];
+        piece.v[axis][i] = v[i * 3 + axis];
+      }
+    }
+    if (!visit(piece)) return;
+  }
 }
 
 Snapshot read_snapshot(const std::string& path) {

@@ -133,7 +133,7 @@ public:
 
   void save(const std::string& path) {
     const StateRecord state = engine().export_state();
-    write_snapshot(path, state, snapshot_metadata(scene(), engine(), state, ""));
+    write_snapshot(path, state, snapshot_metadata(scene(), engine(), ""));
   }
 
   // The lattice arrays as read-only NumPy views on the engine's memory.

@@ -7,6 +7,7 @@
 #pragma once
 
 #include "revsph/engine.hpp"
+#include "revsph/io/picture.hpp"
 #include "revsph/io/snapshot.hpp"
 #include "revsph/scene.hpp"
 
@@ -22,8 +23,8 @@ struct SeriesEntry {
   std::size_t particles;
 };
 
-// What a snapshot of `state` (the engine's export) records about the run.
-SnapshotMetadata snapshot_metadata(const Scene& scene, Engine& engine, const StateRecord& state, const std::string& run_id);
+// What a snapshot of the engine's current state records about the run.
+SnapshotMetadata snapshot_metadata(const Scene& scene, Engine& engine, const std::string& run_id);
 
 class RunOutput {
 public:
@@ -44,7 +45,9 @@ public:
 
   // Writes a snapshot of the engine's current state, adds it to the series
   // and returns its path. `tag` is appended to the name ("failed", ...).
-  std::string snapshot(Engine& engine, const std::string& tag = "");
+  // The rows go from the engine to the file a piece at a time; with `keep`,
+  // the whole record is exported, written and left there for the caller.
+  std::string snapshot(Engine& engine, const std::string& tag = "", StateRecord* keep = nullptr);
   // One time-series row. reversal_error < 0: not applicable.
   void sample(Engine& engine, long long reversal_error = -1);
   // Rewrites the XDMF series and the time series, and draws the picture of
@@ -53,12 +56,15 @@ public:
   std::string finish(Engine& engine, bool draw = true);
   // Draws a picture of `state`, coloured by the scene's output.picture field.
   std::string picture(const StateRecord& state);
+  // Draws the picture of the snapshot file at `path` (read back: no record
+  // of the state is kept between snapshots).
+  std::string picture_of_snapshot(const std::string& path);
 
   const std::string& last_snapshot() const { return last_snapshot_; }
-  const StateRecord& last_state() const { return last_state_; } // of the last snapshot written
-  SnapshotMetadata metadata(Engine& engine, const StateRecord& state) const;
 
 private:
+  // The picture of the particles `rows` gives, named by `steps`.
+  std::string draw(const PictureRows& rows, int dimension, long long steps, long long signed_steps) const;
   void write_series() const;
   void write_timeseries() const;
 
@@ -68,7 +74,7 @@ private:
   std::vector<SeriesEntry> series_;
   std::vector<std::string> rows_;
   std::string last_snapshot_;
-  StateRecord last_state_;
+  long long last_snapshot_steps_ = -1; // the steps done at the last snapshot
 };
 
 // The steps between snapshots for a run of `total` steps: the scene's

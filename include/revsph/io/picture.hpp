@@ -8,6 +8,7 @@
 #include "revsph/engine.hpp"
 #include "revsph/names.hpp" // is_picture_field
 
+#include <functional>
 #include <string>
 
 namespace revsph {
@@ -31,6 +32,12 @@ PictureFrame picture_frame(const Scene& scene);
 // an I/O error. Returns the colour range used.
 std::pair<double, double> write_picture(const std::string& path, const StateRecord& state, const std::string& field,
                                         const PictureFrame& frame);
+// The particles a piece of rows at a time: rows(visit) calls visit on each
+// piece (a record with x, v, density, pressure and kind), and is called
+// once for each pass over the particles the picture makes.
+using PictureRows = std::function<void(const std::function<void(const StateRecord&)>& visit)>;
+std::pair<double, double> write_picture(const std::string& path, const PictureRows& rows, int dimension,
+                                        const std::string& field, const PictureFrame& frame);
 
 // speed, rho, P, kind, w (the vertical velocity) or u_minus_U (the
 // horizontal velocity less the background flow).
