@@ -117,11 +117,13 @@ Footprint estimate_footprint(const Scene& scene) {
   footprint.cells = cells;
 
   // Per particle: the engine's state and step buffers (3 Dim numbers and
-  // 37 bytes), the reference a roundtrip keeps (2 Dim numbers), and the two
-  // exported records and the write buffer of a snapshot (2 x (57 + 48 Dim)
-  // and 32 bytes). Per cell: its start, run count and forward runs.
+  // 37 bytes), the reference a roundtrip keeps (2 Dim numbers), and one
+  // exported record with the write buffer of a snapshot (57 + 48 Dim and 32
+  // bytes: a roundtrip's reversal check and the double_double reference
+  // write from a whole record; a run writes in pieces). Per cell: its
+  // start, run count and forward runs.
   const double number = number_bytes(scene);
-  const double per_particle = 5.0 * dim * number + 37.0 + 2.0 * (57.0 + 48.0 * dim) + 32.0;
+  const double per_particle = 5.0 * dim * number + 37.0 + (57.0 + 48.0 * dim) + 32.0;
   const double forward_runs = dim == 2 ? 4.0 : 13.0;
   const double per_cell = 4.0 + 1.0 + 8.0 * forward_runs;
   const double program = 32.0e6; // the binary, its libraries and the HDF5 caches

@@ -71,6 +71,7 @@ public:
         constant_(table.constant) {
     places_.reserve(ids.size());
     for (const std::uint32_t id : ids) places_.push_back({id, table.row_of[id], table.column_of[id]});
+    contiguous_ = places_.empty() || places_.back().id - places_.front().id + 1 == places_.size();
   }
   // `spacing` is the scene's spacing and `period` the channel length; the
   // columns are those of the setup, period/n apart with n = round(period /
@@ -98,6 +99,7 @@ public:
       if (std::isnan(m)) throw std::logic_error("wall conveyor: a wall layer under the terrain has a gap");
     }
     std::sort(places_.begin(), places_.end(), [](const Place& a, const Place& b) { return a.id < b.id; });
+    contiguous_ = places_.empty() || places_.back().id - places_.front().id + 1 == places_.size();
   }
 
   bool empty() const { return mass_.empty(); }
@@ -140,9 +142,8 @@ public:
     double mass, constant;
   };
   Values at(std::size_t id, const Shift& shift) const {
-    const auto found = std::lower_bound(places_.begin(), places_.end(), id,
-                                        [](const Place& place, std::size_t key) { return place.id < key; });
-    if (found == places_.end() || found->id != id) throw std::logic_error("wall conveyor: not a conveyed wall");
+    const Place* found = find(id);
+    if (!found) throw std::logic_error("wall conveyor: not a conveyed wall");
     const std::size_t column = (found->column + static_cast<std::size_t>(shift.columns)) % columns_;
     const std::size_t here = found->row * columns_ + column;
     const std::size_t next = found->row * columns_ + (column + 1) % columns_;
@@ -156,10 +157,22 @@ private:
   struct Place {
     std::uint32_t id, row, column;
   };
+  // The place of `id`, or null: direct when the ids are one run, else a binary search.
+  const Place* find(std::size_t id) const {
+    if (places_.empty()) return nullptr;
+    if (contiguous_) {
+      const std::size_t offset = id - places_.front().id; // wraps above the run for a lower id
+      return offset < places_.size() ? &places_[offset] : nullptr;
+    }
+    const auto found = std::lower_bound(places_.begin(), places_.end(), id,
+                                        [](const Place& place, std::size_t key) { return place.id < key; });
+    return found != places_.end() && found->id == id ? &*found : nullptr;
+  }
   double spacing_ = 0;      // m, between columns
   std::size_t columns_ = 0;
   std::size_t id_count_ = 0; // the scene's particles (the table's rows by id)
   std::vector<Place> places_; // ascending id: the conveyed walls only
+  bool contiguous_ = true;    // the ids are places_.front().id, ..., + size - 1
   std::vector<double> mass_, constant_; // row x column
 };
 
