@@ -42,15 +42,22 @@ struct ParticleValues {
   }
   // Per-particle values, kept as one when they are all the same bits.
   void assign(std::vector<double> per_particle) {
-    const auto bits = [](double x) { return std::bit_cast<std::uint64_t>(x); };
-    const bool same = std::all_of(per_particle.begin(), per_particle.end(),
-                                  [&](double x) { return bits(x) == bits(per_particle.front()); });
-    if (same && !per_particle.empty()) {
+    if (all_same(per_particle)) {
       assign_uniform(per_particle.front());
       return;
     }
+    assign_each(std::move(per_particle));
+  }
+  // Per-particle values stored as such, even when equal (a rank's share of
+  // values that are not all equal over the ranks).
+  void assign_each(std::vector<double> per_particle) {
     values = std::move(per_particle);
     mask = ~std::size_t(0);
+  }
+  static bool all_same(const std::vector<double>& per_particle) {
+    const auto bits = [](double x) { return std::bit_cast<std::uint64_t>(x); };
+    return !per_particle.empty() && std::all_of(per_particle.begin(), per_particle.end(),
+                                                [&](double x) { return bits(x) == bits(per_particle.front()); });
   }
 };
 

@@ -308,10 +308,25 @@ StateRecord Simulation<Dim, Number>::export_state() {
 
 template <int Dim, class Number>
 void Simulation<Dim, Number>::import_state(const StateRecord& record) {
-  gather_split(true);
-  import_particles(state_, info_.lattice, record);
+  const std::size_t total = static_cast<std::size_t>(info_.fluid_particles + info_.wall_particles);
+  std::vector<std::uint32_t> rows;
+  bool split_import = false;
+  if constexpr (Slabs<Dim, Number>::supported) {
+    if (split() && whole_held_ == 0) {
+      // Each rank takes the record's particles of its own layers, as
+      // split_state leaves a whole state: the state is never whole here.
+      forces_.slabs.drop_ghosts(state_, forces_.impulse_arrays());
+      rows = import_particles(state_, info_.lattice, record, total,
+                              [&](const Number& height) { return forces_.slabs.owns(state_, height); });
+      split_import = true;
+    }
+  }
+  if (!split_import) {
+    gather_split(true);
+    rows = import_particles(state_, info_.lattice, record, total, [](const Number&) { return true; });
+  }
   import_calibration(record);
-  atmosphere_.reversible_damping.import_buffers(record, state_);
+  atmosphere_.reversible_damping.import_buffers(record, state_, rows, !split_import || ranks::root());
   steps_ = record.steps;
   signed_steps_ = record.signed_steps;
   direction_ = record.direction;

@@ -94,6 +94,12 @@ public:
   // The widths whose sums over the ranks are exact (the others run on one rank).
   static constexpr bool supported = std::is_same_v<Number, std::int64_t> || std::is_same_v<Number, int128>;
 
+  // Whether a particle at last lattice coordinate `height` belongs to this rank's slab.
+  bool owns(const State& state, const Number& height) const {
+    const std::int64_t layer = state.grid.index_along(Dim - 1, height);
+    return layer >= first_layer_ && layer < end_layer_;
+  }
+
   // Whether the state can be split over `ranks` ranks: at least one layer a rank.
   static bool fits(const State& state, int ranks) { return state.grid.count[Dim - 1] >= ranks; }
 

@@ -86,11 +86,18 @@ void export_particles(LatticeState<Dim, Number>& state, const Forces<Dim, Number
   }
 }
 
-// Replaces the particles with those of a record of the same scene; throws
-// InputError naming what does not match (dimension, width, quanta, count,
-// ids and kinds, a position outside the box, a momentum too wide).
-template <int Dim, class Number>
-void import_particles(LatticeState<Dim, Number>& state, const LatticeChoice& lattice, const StateRecord& record) {
+// Replaces the particles with those of a record of the same scene, of
+// `total` particles: every row, or on a state split between the ranks the
+// rows whose last lattice coordinate `keep` accepts (this rank's layers),
+// in id order. Returns the rows kept. Every rank checks the whole record,
+// so all refuse the same record the same way: InputError naming what does
+// not match (dimension, width, quanta, count, ids and kinds, a position
+// outside the box, a momentum too wide). Per-particle masses and constants
+// are stored once only when the whole record's are all equal, the same
+// choice on every rank.
+template <int Dim, class Number, class Keep>
+std::vector<std::uint32_t> import_particles(LatticeState<Dim, Number>& state, const LatticeChoice& lattice,
+                                            const StateRecord& record, std::size_t total, Keep&& keep) {
   using Traits = NumberTraits<Number>;
   const std::string where = "restart";
   if (record.dimension != Dim) {
@@ -106,38 +113,57 @@ void import_particles(LatticeState<Dim, Number>& state, const LatticeChoice& lat
   if constexpr (std::is_same_v<Number, DoubleDouble>) {
     throw InputError(where + ": double_double states are kept in snapshots to double precision only; run the reference from the scene's start");
   }
-  auto& particles = state.particles;
-  const std::size_t count = state.size();
-  if (record.size() != count) throw InputError(where + ": " + std::to_string(record.size()) + " particles, the scene has " + std::to_string(count));
+  const std::size_t count = record.size();
+  if (count != total) throw InputError(where + ": " + std::to_string(count) + " particles, the scene has " + std::to_string(total));
   for (std::size_t id = 0; id < count; ++id) {
     if (record.id[id] != static_cast<std::int64_t>(id) || record.kind[id] > 1) throw InputError(where + ": particle ids or kinds are not those of the scene");
   }
-  for (std::size_t a = 0; a < count; ++a) {
-    particles.id[a] = static_cast<std::uint32_t>(a);
-    particles.kind[a] = static_cast<Kind>(record.kind[a]);
-    for (int axis = 0; axis < Dim; ++axis) {
-      if constexpr (Traits::is_lattice) {
+  if constexpr (Traits::is_lattice) {
+    const double limit = std::ldexp(1.0, Traits::bits - 1);
+    for (std::size_t a = 0; a < count; ++a) {
+      for (int axis = 0; axis < Dim; ++axis) {
         const int128 q = record.position[axis][a];
         const int128 p = record.momentum[axis][a];
         if (q < 0 || q >= Traits::widen(state.geometry.extent[axis])) throw InputError(where + ": particle " + std::to_string(a) + " lies outside the box");
-        const double limit = std::ldexp(1.0, Traits::bits - 1);
         if (static_cast<double>(p) >= limit || static_cast<double>(p) <= -limit) throw InputError(where + ": momentum of particle " + std::to_string(a) + " does not fit the lattice");
-        particles.position[axis][a] = static_cast<Number>(q);
-        particles.momentum[axis][a] = static_cast<Number>(p);
-      } else {
-        particles.position[axis][a] = record.position_real[axis][a];
-        particles.momentum[axis][a] = record.momentum_real[axis][a];
       }
     }
   }
-  particles.mass.assign(record.mass);
-  particles.eos_constant.assign(record.constant);
-  if (state.continuity) {
-    // The state's density, in counts: exact, since the record's rho is a
-    // count times the quantum.
-    for (std::size_t a = 0; a < count; ++a) state.density_count[a] = std::llround(record.density[a] / state.density_quantum);
+  auto number_of = [&](const auto& lattice_values, const auto& real_values, int axis, std::size_t row) {
+    if constexpr (Traits::is_lattice) return static_cast<Number>(lattice_values[axis][row]);
+    else return Number(real_values[axis][row]);
+  };
+  std::vector<std::uint32_t> rows;
+  rows.reserve(count);
+  for (std::size_t row = 0; row < count; ++row) {
+    if (keep(number_of(record.position, record.position_real, Dim - 1, row))) rows.push_back(static_cast<std::uint32_t>(row));
   }
+  auto& particles = state.particles;
+  const std::size_t kept = rows.size();
+  particles.resize(kept);
+  state.density_count.resize(kept);
+  std::vector<double> mass(kept), constant(kept);
+  for (std::size_t a = 0; a < kept; ++a) {
+    const std::uint32_t row = rows[a];
+    particles.id[a] = row;
+    particles.kind[a] = static_cast<Kind>(record.kind[row]);
+    for (int axis = 0; axis < Dim; ++axis) {
+      particles.position[axis][a] = number_of(record.position, record.position_real, axis, row);
+      particles.momentum[axis][a] = number_of(record.momentum, record.momentum_real, axis, row);
+    }
+    mass[a] = record.mass[row];
+    constant[a] = record.constant[row];
+    // The continuity density, in counts: exact, since the record's rho is a
+    // count times the quantum.
+    if (state.continuity) state.density_count[a] = std::llround(record.density[row] / state.density_quantum);
+  }
+  if (ParticleValues::all_same(record.mass)) particles.mass.assign_uniform(record.mass.front());
+  else particles.mass.assign_each(std::move(mass));
+  if (ParticleValues::all_same(record.constant)) particles.eos_constant.assign_uniform(record.constant.front());
+  else particles.eos_constant.assign_each(std::move(constant));
+  state.reserve_buffers(kept);
   state.impulses_valid = false;
+  return rows;
 }
 
 } // namespace revsph

@@ -233,21 +233,26 @@ public:
     }
     record.damped_particle_steps = damped_particle_steps_;
   }
-  // The record's buffers into the state, whose slots are in id order
-  // (import_particles). A record without buffers (a snapshot of a scene
-  // without the reversible sponge) is refused for a scene with one, and the
-  // other way round.
-  void import_buffers(const StateRecord& record, State& state) {
-    const std::size_t expected = enabled_ ? state.size() : 0;
+  // The record's buffers of `rows` (import_particles: slot a holds row
+  // rows[a]) into the state. A record without buffers (a snapshot of a
+  // scene without the reversible sponge) is refused for a scene with one,
+  // and the other way round. `damped_steps_here`: the record's damped
+  // particle-steps count on this rank (on a split state, rank 0's share).
+  void import_buffers(const StateRecord& record, State& state, const std::vector<std::uint32_t>& rows, bool damped_steps_here) {
+    const std::size_t expected = enabled_ ? record.size() : 0;
     if (record.sponge_buffer_x.size() != expected || record.sponge_buffer_z.size() != expected) {
       throw InputError(std::string("restart: ") +
                        (enabled_ ? "the scene has a reversible sponge, the state has no sponge buffers for it"
                                  : "the state holds sponge buffers, the scene has no reversible sponge"));
     }
     if (!enabled_) return;
-    state.buffer_x = record.sponge_buffer_x;
-    state.buffer_z = record.sponge_buffer_z;
-    damped_particle_steps_ = record.damped_particle_steps;
+    state.buffer_x.resize(rows.size());
+    state.buffer_z.resize(rows.size());
+    for (std::size_t a = 0; a < rows.size(); ++a) {
+      state.buffer_x[a] = record.sponge_buffer_x[rows[a]];
+      state.buffer_z[a] = record.sponge_buffer_z[rows[a]];
+    }
+    damped_particle_steps_ = damped_steps_here ? record.damped_particle_steps : 0;
   }
 
   // Empties every buffer of the state (the state at t = 0, after the irreversible setup).
