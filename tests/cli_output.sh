@@ -111,8 +111,8 @@ cat trunc.err
 # Writing snapshots holds one piece of rows beside the state, not a copy of
 # it (a whole record of a 2D int64 state is about 140 bytes a particle, twice
 # the state's own): 262 144 particles, three snapshots and the picture drawn
-# from the last one. Written from whole records, this run peaked at 3.5
-# times the run without output.
+# from the last one. A writer that exported whole records would peak at
+# about 3.5 times the run without output.
 box=("$cases/perturbed_box.toml" --set particles.spacing=0.001953125 --steps 2 --threads 2)
 "$revsph" run "${box[@]}" --no-output --json > quiet.json 2> /dev/null
 "$revsph" run "${box[@]}" --set output.enabled=true --out box --json > written.json 2> /dev/null
