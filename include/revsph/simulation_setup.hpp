@@ -291,11 +291,12 @@ StateRecord Simulation<Dim, Number>::export_header() {
 template <int Dim, class Number>
 void Simulation<Dim, Number>::export_rows(std::size_t first, std::size_t end, StateRecord& piece) {
   if (whole_held_ == 0) gather_split(true);
-  export_particles(state_, forces_, scene_, piece, first, end);
-  const auto slot = state_.slots_by_id();
-  end = std::min(end, slot.size());
+  const auto all = state_.slots_by_id();
+  end = std::min(end, all.size());
   first = std::min(first, end);
-  atmosphere_.reversible_damping.export_buffers(state_, slot.subspan(first, end - first), piece);
+  const auto slot = all.subspan(first, end - first);
+  export_particles(state_, forces_, scene_, slot, piece);
+  atmosphere_.reversible_damping.export_buffers(state_, slot, piece);
 }
 
 template <int Dim, class Number>

@@ -9,24 +9,21 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 #include <string>
 #include <type_traits>
 
 namespace revsph {
 
 // The particles' part of the record (the stepper adds its counters): the
-// rows of the ids [first, end), the whole state by default (record row i is
-// id first + i). The impulses must be valid: the density counts are those
-// of the current q.
+// rows of the particles in `slot` (record row i is slot[i]'s particle; a
+// run of state.slots_by_id(), so the rows are in id order). The impulses
+// must be valid: the density counts are those of the current q.
 template <int Dim, class Number>
-void export_particles(LatticeState<Dim, Number>& state, const Forces<Dim, Number>& forces, const Scene& scene,
-                      StateRecord& record, std::size_t first = 0, std::size_t end = std::size_t(-1)) {
+void export_particles(const LatticeState<Dim, Number>& state, const Forces<Dim, Number>& forces, const Scene& scene,
+                      std::span<const std::uint32_t> slot, StateRecord& record) {
   using Traits = NumberTraits<Number>;
   const auto& particles = state.particles;
-  const auto all_slots = state.slots_by_id();
-  end = std::min(end, all_slots.size());
-  first = std::min(first, end);
-  const auto slot = all_slots.subspan(first, end - first);
   const std::size_t count = slot.size();
   record.dimension = Dim;
   record.id.resize(count);

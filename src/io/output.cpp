@@ -112,13 +112,13 @@ std::string RunOutput::snapshot(Engine& engine, const std::string& tag, StateRec
   const std::string file = scene_.name + name + (tag.empty() ? "" : "_" + tag) + ".h5";
   const std::string path = (std::filesystem::path(directory_) / file).string();
   const SnapshotMetadata metadata = snapshot_metadata(scene_, engine, run_id_);
-  const StateRecord header = engine.export_header();
   const std::size_t particles = static_cast<std::size_t>(engine.info().fluid_particles + engine.info().wall_particles);
-  if (keep || header.width == Width::double_double) {
+  if (keep || engine.info().lattice.width == Width::double_double) {
     StateRecord whole = engine.export_state();
     write_snapshot(path, whole, metadata);
     if (keep) *keep = std::move(whole);
   } else {
+    const StateRecord header = engine.export_header();
     StateRecord piece;
     const SnapshotRows rows{snapshot_piece_rows, [&](std::size_t first, std::size_t end) -> const StateRecord& {
                               engine.export_rows(first, end, piece);

@@ -122,6 +122,7 @@ public:
   void write(hsize_t first, const std::vector<T>& values) {
     write(first, values.size() / columns_, values.data());
   }
+  hsize_t columns() const { return columns_; }
 
 private:
   static hid_t create(hid_t group, const char* name, hid_t file_type, hsize_t rows, hsize_t columns) {
@@ -173,15 +174,6 @@ void dataset(hid_t group, const char* name, hid_t memory_type, hid_t file_type, 
              hsize_t rows, hsize_t columns, const char* units) {
   RowDataset set(group, name, memory_type, file_type, rows, columns, units);
   set.write(0, rows, values.data());
-}
-
-// Interleaves per-axis columns into a row-major (rows, columns) array.
-template <class T, class Source>
-void rows_of(std::vector<T>& out, std::size_t rows, int columns, int used, Source&& source) {
-  out.assign(rows * columns, T(0));
-  for (std::size_t i = 0; i < rows; ++i) {
-    for (int axis = 0; axis < used; ++axis) out[i * columns + axis] = source(axis, i);
-  }
 }
 
 Handle group_named(hid_t file, const char* name) {
@@ -236,136 +228,133 @@ void write_attributes(hid_t file, const StateRecord& state, std::size_t particle
 class ParticleDatasets {
 public:
   ParticleDatasets(hid_t file, const StateRecord& header, const StateRecord& first_piece, std::size_t particles)
-      : dimension_(header.dimension), width_(header.width), state_(group_named(file, "state")),
-        particles_(group_named(file, "particles")), fields_(group_named(file, "fields")) {
+      : dimension_(header.dimension), state_(group_named(file, "state")), particles_(group_named(file, "particles")),
+        fields_(group_named(file, "fields")) {
     const hsize_t n = particles, dim = static_cast<hsize_t>(dimension_);
-    if (is_floating(width_)) {
-      add(state_group(), "position", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, dim, "m from box_lower");
-      add(state_group(), "momentum", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, dim, "kg m/s");
-    } else if (width_bits(width_) <= 64) {
-      add(state_group(), "position", H5T_NATIVE_INT64, H5T_STD_I64LE, n, dim, "dq = 2^position_quantum_exponent m, from box_lower");
-      add(state_group(), "momentum", H5T_NATIVE_INT64, H5T_STD_I64LE, n, dim, "dp = 2^momentum_quantum_exponent kg m/s");
+    const Width width = header.width;
+    if (is_floating(width)) {
+      const auto same = [](double value) { return value; };
+      add(state_, "position", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, dim, "m from box_lower",
+          axes(&StateRecord::position_real, same, reals_));
+      add(state_, "momentum", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, dim, "kg m/s",
+          axes(&StateRecord::momentum_real, same, reals_));
+    } else if (width_bits(width) <= 64) {
+      const auto narrow = [](int128 v) { return static_cast<std::int64_t>(v); };
+      add(state_, "position", H5T_NATIVE_INT64, H5T_STD_I64LE, n, dim, "dq = 2^position_quantum_exponent m, from box_lower",
+          axes(&StateRecord::position, narrow, integers_));
+      add(state_, "momentum", H5T_NATIVE_INT64, H5T_STD_I64LE, n, dim, "dp = 2^momentum_quantum_exponent kg m/s",
+          axes(&StateRecord::momentum, narrow, integers_));
     } else {
-      add(state_group(), "position_high", H5T_NATIVE_INT64, H5T_STD_I64LE, n, dim, nullptr);
-      add(state_group(), "position_low", H5T_NATIVE_UINT64, H5T_STD_U64LE, n, dim, nullptr);
-      add(state_group(), "momentum_high", H5T_NATIVE_INT64, H5T_STD_I64LE, n, dim, nullptr);
-      add(state_group(), "momentum_low", H5T_NATIVE_UINT64, H5T_STD_U64LE, n, dim, nullptr);
+      // 128-bit values as a signed high and an unsigned low 64-bit column.
+      const auto high = [](int128 v) { return static_cast<std::int64_t>(v >> 64); };
+      const auto low = [](int128 v) { return static_cast<std::uint64_t>(v); };
+      add(state_, "position_high", H5T_NATIVE_INT64, H5T_STD_I64LE, n, dim, nullptr, axes(&StateRecord::position, high, integers_));
+      add(state_, "position_low", H5T_NATIVE_UINT64, H5T_STD_U64LE, n, dim, nullptr, axes(&StateRecord::position, low, unsigned_));
+      add(state_, "momentum_high", H5T_NATIVE_INT64, H5T_STD_I64LE, n, dim, nullptr, axes(&StateRecord::momentum, high, integers_));
+      add(state_, "momentum_low", H5T_NATIVE_UINT64, H5T_STD_U64LE, n, dim, nullptr, axes(&StateRecord::momentum, low, unsigned_));
     }
-    add(particles_, "id", H5T_NATIVE_INT64, H5T_STD_I64LE, n, 1, nullptr);
-    add(particles_, "kind", H5T_NATIVE_UINT8, H5T_STD_U8LE, n, 1, "0 fluid, 1 wall");
-    add(particles_, "mass", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, 1, dimension_ == 2 ? "kg per m of depth" : "kg");
-    add(particles_, "constant", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, 1, "rho0 kg/m^3 (liquid) or K (ideal gas)");
+    add(particles_, "id", H5T_NATIVE_INT64, H5T_STD_I64LE, n, 1, nullptr, column(&StateRecord::id));
+    add(particles_, "kind", H5T_NATIVE_UINT8, H5T_STD_U8LE, n, 1, "0 fluid, 1 wall", column(&StateRecord::kind));
+    add(particles_, "mass", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, 1, dimension_ == 2 ? "kg per m of depth" : "kg", column(&StateRecord::mass));
+    add(particles_, "constant", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, 1, "rho0 kg/m^3 (liquid) or K (ideal gas)",
+        column(&StateRecord::constant));
     if (!first_piece.sponge_buffer_x.empty()) {
       sponge_.emplace(check_id(H5Gcreate2(file, "sponge", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "sponge"), H5Gclose);
-      buffer_bytes_[0].emplace(*sponge_, "buffer_x", "little-endian unsigned integers");
-      add(*sponge_, "buffer_x_offsets", H5T_NATIVE_UINT64, H5T_STD_U64LE, n + 1, 1, "byte offsets, n + 1");
-      buffer_bytes_[1].emplace(*sponge_, "buffer_z", "little-endian unsigned integers");
-      add(*sponge_, "buffer_z_offsets", H5T_NATIVE_UINT64, H5T_STD_U64LE, n + 1, 1, "byte offsets, n + 1");
+      add_buffers(n, "buffer_x", "buffer_x_offsets", &StateRecord::sponge_buffer_x, buffer_bytes_[0]);
+      add_buffers(n, "buffer_z", "buffer_z_offsets", &StateRecord::sponge_buffer_z, buffer_bytes_[1]);
       attribute_int(*sponge_, "damped_particle_steps", header.damped_particle_steps);
-      const std::uint64_t zero = 0;
-      sets_[offsets_x].write(0, 1, &zero);
-      sets_[offsets_z].write(0, 1, &zero);
     }
-    add(fields_, "x", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, 3, "m");
-    add(fields_, "v", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, 3, "m/s");
-    add(fields_, "speed", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, 1, "m/s");
-    add(fields_, "rho", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, 1, "kg/m^3");
-    add(fields_, "P", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, 1, "Pa");
-    gas_ = !first_piece.temperature.empty();
-    if (gas_) {
-      add(fields_, "T", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, 1, "K");
-      add(fields_, "theta", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, 1, "K");
+    const auto same = [](double value) { return value; };
+    add(fields_, "x", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, 3, "m", axes(&StateRecord::x, same, reals_));
+    add(fields_, "v", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, 3, "m/s", axes(&StateRecord::v, same, reals_));
+    add(fields_, "speed", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, 1, "m/s", [this](RowDataset& set, const StateRecord& piece, hsize_t first) {
+      reals_.assign(piece.size(), 0.0);
+      for (std::size_t i = 0; i < piece.size(); ++i) {
+        double s2 = 0;
+        for (int axis = 0; axis < dimension_; ++axis) s2 += piece.v[axis][i] * piece.v[axis][i];
+        reals_[i] = std::sqrt(s2);
+      }
+      set.write(first, reals_);
+    });
+    add(fields_, "rho", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, 1, "kg/m^3", column(&StateRecord::density));
+    add(fields_, "P", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, 1, "Pa", column(&StateRecord::pressure));
+    if (!first_piece.temperature.empty()) {
+      add(fields_, "T", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, 1, "K", column(&StateRecord::temperature));
+      add(fields_, "theta", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, 1, "K", column(&StateRecord::potential_temperature));
     }
-    add(fields_, "kind", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, 1, "0 fluid, 1 wall");
+    add(fields_, "kind", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, 1, "0 fluid, 1 wall", [this](RowDataset& set, const StateRecord& piece, hsize_t first) {
+      reals_.assign(piece.kind.begin(), piece.kind.end());
+      set.write(first, reals_);
+    });
   }
 
   // The rows of `piece` as ids [first, first + piece.size()).
   void write(const StateRecord& piece, std::size_t first) {
-    const std::size_t n = piece.size();
-    const int dim = dimension_;
-    std::size_t next = 0;
-    if (is_floating(width_)) {
-      rows_of(reals_, n, dim, dim, [&](int a, std::size_t i) { return piece.position_real[a][i]; });
-      sets_[next++].write(first, reals_);
-      rows_of(reals_, n, dim, dim, [&](int a, std::size_t i) { return piece.momentum_real[a][i]; });
-      sets_[next++].write(first, reals_);
-    } else if (width_bits(width_) <= 64) {
-      rows_of(integers_, n, dim, dim, [&](int a, std::size_t i) { return static_cast<std::int64_t>(piece.position[a][i]); });
-      sets_[next++].write(first, integers_);
-      rows_of(integers_, n, dim, dim, [&](int a, std::size_t i) { return static_cast<std::int64_t>(piece.momentum[a][i]); });
-      sets_[next++].write(first, integers_);
-    } else {
-      auto high = [](int128 v) { return static_cast<std::int64_t>(v >> 64); };
-      auto low = [](int128 v) { return static_cast<std::uint64_t>(v); };
-      for (const auto* values : {&piece.position, &piece.momentum}) {
-        rows_of(integers_, n, dim, dim, [&](int a, std::size_t i) { return high((*values)[a][i]); });
-        sets_[next++].write(first, integers_);
-        rows_of(unsigned_, n, dim, dim, [&](int a, std::size_t i) { return low((*values)[a][i]); });
-        sets_[next++].write(first, unsigned_);
-      }
-    }
-    sets_[next++].write(first, piece.id);
-    sets_[next++].write(first, piece.kind);
-    sets_[next++].write(first, piece.mass);
-    sets_[next++].write(first, piece.constant);
-    if (sponge_) {
-      write_buffers(0, piece.sponge_buffer_x, first);
-      write_buffers(1, piece.sponge_buffer_z, first);
-      next += 2;
-    }
-    rows_of(reals_, n, 3, dim, [&](int a, std::size_t i) { return piece.x[a][i]; });
-    sets_[next++].write(first, reals_);
-    rows_of(reals_, n, 3, dim, [&](int a, std::size_t i) { return piece.v[a][i]; });
-    sets_[next++].write(first, reals_);
-    reals_.assign(n, 0.0);
-    for (std::size_t i = 0; i < n; ++i) {
-      double s2 = 0;
-      for (int axis = 0; axis < dim; ++axis) s2 += piece.v[axis][i] * piece.v[axis][i];
-      reals_[i] = std::sqrt(s2);
-    }
-    sets_[next++].write(first, reals_);
-    sets_[next++].write(first, piece.density);
-    sets_[next++].write(first, piece.pressure);
-    if (gas_) {
-      sets_[next++].write(first, piece.temperature);
-      sets_[next++].write(first, piece.potential_temperature);
-    }
-    reals_.assign(piece.kind.begin(), piece.kind.end());
-    sets_[next++].write(first, reals_);
+    for (Dataset& dataset : datasets_) dataset.write(dataset.set, piece, first);
   }
 
 private:
-  hid_t state_group() const { return state_; }
-  void add(hid_t group, const char* name, hid_t memory_type, hid_t file_type, hsize_t rows, hsize_t columns, const char* units) {
-    sets_.emplace_back(group, name, memory_type, file_type, rows, columns, units);
-    if (std::string(name) == "buffer_x_offsets") offsets_x = sets_.size() - 1;
-    if (std::string(name) == "buffer_z_offsets") offsets_z = sets_.size() - 1;
+  // A dataset and how a piece's rows go into it.
+  using Writer = std::function<void(RowDataset& set, const StateRecord& piece, hsize_t first)>;
+  struct Dataset {
+    Dataset(hid_t group, const char* name, hid_t memory_type, hid_t file_type, hsize_t rows, hsize_t columns,
+            const char* units, Writer writer)
+        : set(group, name, memory_type, file_type, rows, columns, units), write(std::move(writer)) {}
+    RowDataset set;
+    Writer write;
+  };
+  void add(hid_t group, const char* name, hid_t memory_type, hid_t file_type, hsize_t rows, hsize_t columns,
+           const char* units, Writer write) {
+    datasets_.emplace_back(group, name, memory_type, file_type, rows, columns, units, std::move(write));
   }
-  // The buffers of axis `which` (0 x, 1 z) of ids [first, first + n).
-  void write_buffers(int which, const std::vector<InformationBuffer>& buffers, std::size_t first) {
-    AppendedBytes& bytes = *buffer_bytes_[which];
-    std::vector<std::uint8_t> joined;
-    std::vector<std::uint64_t> offsets;
-    offsets.reserve(buffers.size());
-    std::uint64_t at = bytes.size();
-    for (const InformationBuffer& buffer : buffers) {
-      const std::vector<std::uint8_t> own = buffer.to_bytes();
-      joined.insert(joined.end(), own.begin(), own.end());
-      at += own.size();
-      offsets.push_back(at);
-    }
-    bytes.append(joined);
-    sets_[which == 0 ? offsets_x : offsets_z].write(first + 1, offsets);
+  // A per-particle column of the record, written as it is.
+  template <class T>
+  static Writer column(std::vector<T> StateRecord::*values) {
+    return [values](RowDataset& set, const StateRecord& piece, hsize_t first) { set.write(first, piece.*values); };
+  }
+  // Per-axis columns of the record, each value converted, interleaved into
+  // (rows, columns) through `scratch` (kept between pieces); the columns
+  // beyond the dimension stay 0.
+  template <class Value, class Convert, class T>
+  Writer axes(std::array<std::vector<Value>, 3> StateRecord::*values, Convert convert, std::vector<T>& scratch) {
+    return [this, values, convert, &scratch](RowDataset& set, const StateRecord& piece, hsize_t first) {
+      const std::size_t n = piece.size(), columns = set.columns();
+      scratch.assign(n * columns, T(0));
+      for (std::size_t i = 0; i < n; ++i) {
+        for (int axis = 0; axis < dimension_; ++axis) scratch[i * columns + axis] = convert((piece.*values)[axis][i]);
+      }
+      set.write(first, scratch);
+    };
+  }
+  // A buffer column: the bytes appended, and each particle's end offset
+  // (offset 0, the first start, written here).
+  void add_buffers(hsize_t n, const char* bytes_name, const char* offsets_name,
+                   std::vector<InformationBuffer> StateRecord::*buffers, std::optional<AppendedBytes>& bytes) {
+    bytes.emplace(*sponge_, bytes_name, "little-endian unsigned integers");
+    add(*sponge_, offsets_name, H5T_NATIVE_UINT64, H5T_STD_U64LE, n + 1, 1, "byte offsets, n + 1",
+        [buffers, &bytes](RowDataset& set, const StateRecord& piece, hsize_t first) {
+          std::vector<std::uint8_t> joined;
+          std::vector<std::uint64_t> offsets;
+          offsets.reserve((piece.*buffers).size());
+          std::uint64_t at = bytes->size();
+          for (const InformationBuffer& buffer : piece.*buffers) {
+            const std::vector<std::uint8_t> own = buffer.to_bytes();
+            joined.insert(joined.end(), own.begin(), own.end());
+            at += own.size();
+            offsets.push_back(at);
+          }
+          bytes->append(joined);
+          set.write(first + 1, offsets);
+        });
+    const std::uint64_t zero = 0;
+    datasets_.back().set.write(0, 1, &zero);
   }
 
   int dimension_;
-  Width width_;
-  bool gas_ = false;
   Handle state_, particles_, fields_;
   std::optional<Handle> sponge_;
   std::array<std::optional<AppendedBytes>, 2> buffer_bytes_;
-  std::deque<RowDataset> sets_; // in the order write() fills them
-  std::size_t offsets_x = 0, offsets_z = 0;
+  std::deque<Dataset> datasets_; // in the file's order (a deque: a dataset holds its handle and never moves)
   std::vector<double> reals_; // a piece's interleaved rows, kept between pieces
   std::vector<std::int64_t> integers_;
   std::vector<std::uint64_t> unsigned_;
@@ -628,20 +617,26 @@ hsize_t read_counters(const Reader& reader, StateRecord& state) {
   return static_cast<hsize_t>(particles);
 }
 
-// /particles and the viewing fields the record keeps.
-void read_particles_and_fields(const Reader& reader, hsize_t n, StateRecord& state) {
-  state.id = reader.data<std::int64_t>("particles/id", H5T_NATIVE_INT64, n, 1);
-  state.kind = reader.data<std::uint8_t>("particles/kind", H5T_NATIVE_UINT8, n, 1);
-  state.mass = reader.data<double>("particles/mass", H5T_NATIVE_DOUBLE, n, 1);
-  state.constant = reader.data<double>("particles/constant", H5T_NATIVE_DOUBLE, n, 1);
-  state.density = reader.data<double>("fields/rho", H5T_NATIVE_DOUBLE, n, 1);
-  state.pressure = reader.data<double>("fields/P", H5T_NATIVE_DOUBLE, n, 1);
-  auto x = reader.data<double>("fields/x", H5T_NATIVE_DOUBLE, n, 3);
-  auto v = reader.data<double>("fields/v", H5T_NATIVE_DOUBLE, n, 3);
+// /particles and the viewing fields the record keeps, of the rows
+// [first, first + count) of n (record row i is id first + i): the masses
+// and constants too with `constants`. `x`, `v`: buffers for the 3-column
+// fields, kept by a caller that reads piece by piece.
+void read_particles_and_fields(const Reader& reader, hsize_t n, hsize_t first, hsize_t count, bool constants,
+                               StateRecord& state, std::vector<double>& x, std::vector<double>& v) {
+  reader.data_rows("particles/id", H5T_NATIVE_INT64, n, 1, first, count, state.id);
+  reader.data_rows("particles/kind", H5T_NATIVE_UINT8, n, 1, first, count, state.kind);
+  if (constants) {
+    reader.data_rows("particles/mass", H5T_NATIVE_DOUBLE, n, 1, first, count, state.mass);
+    reader.data_rows("particles/constant", H5T_NATIVE_DOUBLE, n, 1, first, count, state.constant);
+  }
+  reader.data_rows("fields/rho", H5T_NATIVE_DOUBLE, n, 1, first, count, state.density);
+  reader.data_rows("fields/P", H5T_NATIVE_DOUBLE, n, 1, first, count, state.pressure);
+  reader.data_rows("fields/x", H5T_NATIVE_DOUBLE, n, 3, first, count, x);
+  reader.data_rows("fields/v", H5T_NATIVE_DOUBLE, n, 3, first, count, v);
   for (int axis = 0; axis < state.dimension; ++axis) {
-    state.x[axis].resize(n);
-    state.v[axis].resize(n);
-    for (hsize_t i = 0; i < n; ++i) {
+    state.x[axis].resize(count);
+    state.v[axis].resize(count);
+    for (hsize_t i = 0; i < count; ++i) {
       state.x[axis][i] = x[i * 3 + axis];
       state.v[axis][i] = v[i * 3 + axis];
     }
@@ -769,20 +764,7 @@ void read_fields_in_pieces(const std::string& path, std::size_t piece_rows, cons
   piece_rows = std::max<std::size_t>(1, piece_rows);
   for (hsize_t first = 0; first < n; first += piece_rows) {
     const hsize_t count = std::min<hsize_t>(piece_rows, n - first);
-    reader.data_rows("particles/id", H5T_NATIVE_INT64, n, 1, first, count, piece.id);
-    reader.data_rows("particles/kind", H5T_NATIVE_UINT8, n, 1, first, count, piece.kind);
-    reader.data_rows("fields/rho", H5T_NATIVE_DOUBLE, n, 1, first, count, piece.density);
-    reader.data_rows("fields/P", H5T_NATIVE_DOUBLE, n, 1, first, count, piece.pressure);
-    reader.data_rows("fields/x", H5T_NATIVE_DOUBLE, n, 3, first, count, x);
-    reader.data_rows("fields/v", H5T_NATIVE_DOUBLE, n, 3, first, count, v);
-    for (int axis = 0; axis < piece.dimension; ++axis) {
-      piece.x[axis].resize(count);
-      piece.v[axis].resize(count);
-      for (hsize_t i = 0; i < count; ++i) {
-        piece.x[axis][i] = x[i * 3 + axis];
-        piece.v[axis][i] = v[i * 3 + axis];
-      }
-    }
+    read_particles_and_fields(reader, n, first, count, false, piece, x, v);
     if (!visit(piece)) return;
   }
 }
@@ -804,7 +786,10 @@ Snapshot read_snapshot(const std::string& path) {
   StateRecord& state = snapshot.state;
   read_metadata(reader, version, snapshot.metadata);
   const hsize_t n = read_counters(reader, state);
-  read_particles_and_fields(reader, n, state);
+  {
+    std::vector<double> x, v;
+    read_particles_and_fields(reader, n, 0, n, true, state, x, v);
+  }
   read_state_group(reader, n, state);
   for (hsize_t i = 0; i < n; ++i) {
     if (state.id[i] != static_cast<std::int64_t>(i)) reader.fail("particle ids are not 0..N-1 in order");

@@ -49,7 +49,7 @@ public:
     walls_.resize(all.size() / sizeof(Wall));
     if (!walls_.empty()) std::memcpy(walls_.data(), all.data(), walls_.size() * sizeof(Wall));
     std::sort(walls_.begin(), walls_.end(), [](const Wall& a, const Wall& b) { return a.id < b.id; });
-    contiguous_ = walls_.empty() || walls_.back().id - walls_.front().id + 1 == walls_.size();
+    contiguous_ = ids_in_one_run(walls_);
   }
 
   bool conveyed(std::size_t id) const { return find(static_cast<std::uint32_t>(id)) != nullptr; }
@@ -131,18 +131,7 @@ private:
     double x, depth;
   };
   // The entry of particle `id`, or null when it is not a conveyed wall.
-  // Direct when the ids are one run (the setup generates the walls under
-  // the terrain one after another), else a binary search.
-  const Wall* find(std::uint32_t id) const {
-    if (walls_.empty()) return nullptr;
-    if (contiguous_) {
-      const std::uint32_t offset = id - walls_.front().id; // wraps above the run for a lower id
-      return offset < walls_.size() ? &walls_[offset] : nullptr;
-    }
-    const auto found =
-        std::lower_bound(walls_.begin(), walls_.end(), id, [](const Wall& wall, std::uint32_t key) { return wall.id < key; });
-    return found != walls_.end() && found->id == id ? &*found : nullptr;
-  }
+  const Wall* find(std::uint32_t id) const { return entry_of(walls_, contiguous_, id); }
   Terrain terrain_;
   double period_ = 0;     // m, the channel length
   std::size_t total_ = 0; // the scene's particles, the ids' range

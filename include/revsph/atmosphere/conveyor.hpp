@@ -54,6 +54,26 @@ struct ConveyorTable {
   }
 };
 
+// Entries sorted by ascending `id`, one a conveyed wall: whether their ids
+// are one run (the setup generates the walls under the terrain one after
+// another), and the entry of `id` (null when none): by offset in a run,
+// else by binary search.
+template <class Entry>
+bool ids_in_one_run(const std::vector<Entry>& entries) {
+  return entries.empty() || entries.back().id - entries.front().id + 1 == entries.size();
+}
+template <class Entry>
+const Entry* entry_of(const std::vector<Entry>& entries, bool one_run, std::size_t id) {
+  if (entries.empty()) return nullptr;
+  if (one_run) {
+    const std::size_t offset = id - entries.front().id; // wraps above the run for a lower id
+    return offset < entries.size() ? &entries[offset] : nullptr;
+  }
+  const auto found = std::lower_bound(entries.begin(), entries.end(), id,
+                                      [](const Entry& entry, std::size_t key) { return entry.id < key; });
+  return found != entries.end() && found->id == id ? &*found : nullptr;
+}
+
 class WallConveyor {
 public:
   // One t = 0 wall particle under the ground: its id, x (m), depth below
@@ -71,7 +91,7 @@ public:
         constant_(table.constant) {
     places_.reserve(ids.size());
     for (const std::uint32_t id : ids) places_.push_back({id, table.row_of[id], table.column_of[id]});
-    contiguous_ = places_.empty() || places_.back().id - places_.front().id + 1 == places_.size();
+    contiguous_ = ids_in_one_run(places_);
   }
   // `spacing` is the scene's spacing and `period` the channel length; the
   // columns are those of the setup, period/n apart with n = round(period /
@@ -99,7 +119,7 @@ public:
       if (std::isnan(m)) throw std::logic_error("wall conveyor: a wall layer under the terrain has a gap");
     }
     std::sort(places_.begin(), places_.end(), [](const Place& a, const Place& b) { return a.id < b.id; });
-    contiguous_ = places_.empty() || places_.back().id - places_.front().id + 1 == places_.size();
+    contiguous_ = ids_in_one_run(places_);
   }
 
   bool empty() const { return mass_.empty(); }
@@ -142,7 +162,7 @@ public:
     double mass, constant;
   };
   Values at(std::size_t id, const Shift& shift) const {
-    const Place* found = find(id);
+    const Place* found = entry_of(places_, contiguous_, id);
     if (!found) throw std::logic_error("wall conveyor: not a conveyed wall");
     const std::size_t column = (found->column + static_cast<std::size_t>(shift.columns)) % columns_;
     const std::size_t here = found->row * columns_ + column;
@@ -157,17 +177,6 @@ private:
   struct Place {
     std::uint32_t id, row, column;
   };
-  // The place of `id`, or null: direct when the ids are one run, else a binary search.
-  const Place* find(std::size_t id) const {
-    if (places_.empty()) return nullptr;
-    if (contiguous_) {
-      const std::size_t offset = id - places_.front().id; // wraps above the run for a lower id
-      return offset < places_.size() ? &places_[offset] : nullptr;
-    }
-    const auto found = std::lower_bound(places_.begin(), places_.end(), id,
-                                        [](const Place& place, std::size_t key) { return place.id < key; });
-    return found != places_.end() && found->id == id ? &*found : nullptr;
-  }
   double spacing_ = 0;      // m, between columns
   std::size_t columns_ = 0;
   std::size_t id_count_ = 0; // the scene's particles (the table's rows by id)
