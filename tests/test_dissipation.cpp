@@ -244,4 +244,38 @@ TEST_CASE("a viscous dam break roundtrips exactly at every width that holds it, 
   CHECK_FALSE(forgetful->compare_to_reference().exact);
 }
 
+TEST_CASE("a restart moves the record's information buffers into the state; a record the caller keeps is copied") {
+  // The large buffers (past the inline 128 bits) are heap values: moved,
+  // the record is left without them, so a restart holds one copy.
+  const Scene scene = damped_channel();
+  auto engine = make_engine(scene);
+  const long long steps = 1200; // the largest buffers pass 128 bits after about 700 steps here
+  engine->advance(steps);
+  const StateRecord exported = engine->export_state();
+  auto heap_buffers = [](const StateRecord& record) {
+    std::size_t count = 0;
+    for (const auto* buffers : {&record.sponge_buffer_x, &record.sponge_buffer_z}) {
+      count += static_cast<std::size_t>(std::count_if(buffers->begin(), buffers->end(),
+                                                      [](const InformationBuffer& buffer) { return !buffer.is_inline(); }));
+    }
+    return count;
+  };
+  const std::size_t large = heap_buffers(exported);
+  MESSAGE(large, " buffers past 128 bits after ", steps, " damped steps, the largest ", engine->dissipation().buffer_bits_max_particle, " bits");
+  REQUIRE(large > 0);
+  StateRecord handed_over = exported;
+  auto restarted = make_engine(scene, EngineStart::restart);
+  restarted->import_state(std::move(handed_over));
+  CHECK(heap_buffers(handed_over) == 0);
+  const StateRecord again = restarted->export_state();
+  CHECK(again.sponge_buffer_x == exported.sponge_buffer_x);
+  CHECK(again.sponge_buffer_z == exported.sponge_buffer_z);
+  CHECK(restarted->state_hash() == engine->state_hash());
+  // Control: imported from a record the caller keeps, the record stays whole.
+  auto from_kept = make_engine(scene, EngineStart::restart);
+  from_kept->import_state(exported);
+  CHECK(heap_buffers(exported) == large);
+  CHECK(from_kept->state_hash() == engine->state_hash());
+}
+
 } // TEST_SUITE

@@ -200,8 +200,16 @@ public:
   virtual void hold_whole_on_root() = 0;
   virtual void release_whole() = 0;
   // Replaces the state with a record of the same scene (same particles,
-  // width and quanta); throws InputError naming what does not match.
-  virtual void import_state(const StateRecord& record) = 0;
+  // width and quanta); throws InputError naming what does not match. The
+  // record's information buffers are moved into the state (they are the
+  // larger part of a long damped run's record, so no second copy of them
+  // is held); its other members are left as they were.
+  virtual void import_state(StateRecord&& record) = 0;
+  // The same from a record the caller keeps whole: imports a copy.
+  void import_state(const StateRecord& record) {
+    StateRecord copy = record;
+    import_state(std::move(copy));
+  }
   // Asks the stepper to stop after the current step (from a signal handler:
   // only sets a flag). advance() then returns early; steps_done() says where.
   virtual void request_stop() = 0;

@@ -119,7 +119,8 @@ public:
   StateRecord export_state() override;
   StateRecord export_header() override;
   void export_rows(std::size_t first, std::size_t end, StateRecord& piece) override;
-  void import_state(const StateRecord& record) override;
+  using Engine::import_state;
+  void import_state(StateRecord&& record) override;
   void hold_whole_on_root() override;
   void release_whole() override;
   void request_stop() override { stop_ = 1; }

@@ -308,7 +308,7 @@ StateRecord Simulation<Dim, Number>::export_state() {
 }
 
 template <int Dim, class Number>
-void Simulation<Dim, Number>::import_state(const StateRecord& record) {
+void Simulation<Dim, Number>::import_state(StateRecord&& record) {
   const std::size_t total = static_cast<std::size_t>(info_.fluid_particles + info_.wall_particles);
   std::vector<std::uint32_t> rows;
   bool split_import = false;

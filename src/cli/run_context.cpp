@@ -56,7 +56,8 @@ RunContext open_run_context(const CommonOptions& common, bool with_output) {
   context.engine = make_engine(context.scene, context.restarted ? EngineStart::restart : EngineStart::fresh);
   if (context.restarted) {
     try {
-      context.engine->import_state(snapshot.state);
+      // The snapshot's buffers move into the state; its header stays for the output.
+      context.engine->import_state(std::move(snapshot.state));
     } catch (const InputError& error) {
       throw InputError(common.restart + ": " + error.what());
     }

@@ -234,11 +234,12 @@ public:
     record.damped_particle_steps = damped_particle_steps_;
   }
   // The record's buffers of `rows` (import_particles: slot a holds row
-  // rows[a]) into the state. A record without buffers (a snapshot of a
+  // rows[a], each row at most once) moved into the state: those rows of
+  // the record are left empty. A record without buffers (a snapshot of a
   // scene without the reversible sponge) is refused for a scene with one,
   // and the other way round. `damped_steps_here`: the record's damped
   // particle-steps count on this rank (on a split state, rank 0's share).
-  void import_buffers(const StateRecord& record, State& state, const std::vector<std::uint32_t>& rows, bool damped_steps_here) {
+  void import_buffers(StateRecord& record, State& state, const std::vector<std::uint32_t>& rows, bool damped_steps_here) {
     const std::size_t expected = enabled_ ? record.size() : 0;
     if (record.sponge_buffer_x.size() != expected || record.sponge_buffer_z.size() != expected) {
       throw InputError(std::string("restart: ") +
@@ -249,8 +250,8 @@ public:
     state.buffer_x.resize(rows.size());
     state.buffer_z.resize(rows.size());
     for (std::size_t a = 0; a < rows.size(); ++a) {
-      state.buffer_x[a] = record.sponge_buffer_x[rows[a]];
-      state.buffer_z[a] = record.sponge_buffer_z[rows[a]];
+      state.buffer_x[a] = std::move(record.sponge_buffer_x[rows[a]]);
+      state.buffer_z[a] = std::move(record.sponge_buffer_z[rows[a]]);
     }
     damped_particle_steps_ = damped_steps_here ? record.damped_particle_steps : 0;
   }
