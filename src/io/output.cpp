@@ -65,11 +65,11 @@ RunOutput::RunOutput(const Scene& scene, std::string directory, const Snapshot* 
   std::sort(existing.begin(), existing.end());
   for (const auto& path : existing) {
     try {
-      Snapshot old = read_snapshot(path.string());
-      if (old.metadata.run_id != run_id_ || old.state.steps > start) continue;
-      series_.push_back({path.filename().string(), old.state.steps, old.metadata.time, old.state.size()});
+      const SnapshotHeader old = read_snapshot_header(path.string());
+      if (old.metadata.run_id != run_id_ || old.counters.steps > start) continue;
+      series_.push_back({path.filename().string(), old.counters.steps, old.metadata.time, old.particles});
     } catch (const InputError&) {
-      // Not readable: left out of the series, never overwritten by name.
+      // Not a snapshot this program reads: left out of the series, never overwritten by name.
     }
   }
   if (series_.empty()) return;
@@ -208,11 +208,7 @@ std::string RunOutput::finish(Engine& engine, bool draw) {
 
 std::string RunOutput::picture_of_snapshot(const std::string& path) {
   if (!enabled()) return "";
-  StateRecord counters; // the snapshot's dimension and steps, with its first row
-  read_fields_in_pieces(path, 1, [&](const StateRecord& piece) {
-    counters = piece;
-    return false;
-  });
+  const StateRecord counters = read_snapshot_header(path).counters; // its dimension and steps
   const PictureRows rows = [&](const std::function<void(const StateRecord&)>& visit) {
     read_fields_in_pieces(path, snapshot_piece_rows, [&](const StateRecord& piece) {
       visit(piece);

@@ -747,61 +747,80 @@ std::vector<std::string> override_lines(const std::string& text) {
   return lines;
 }
 
-void read_fields_in_pieces(const std::string& path, std::size_t piece_rows, const std::function<bool(const StateRecord&)>& visit) {
-  silence_hdf5();
-  if (H5Fis_hdf5(path.c_str()) <= 0) throw InputError(path + ": not an HDF5 file (truncated or corrupted?)");
-  Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
-  if (file < 0) throw InputError(path + ": cannot open as HDF5 (truncated or corrupted?)");
-  const Reader reader{path, file};
-  if (reader.text("format") != "revsph-snapshot") reader.fail("not a revsph snapshot (format attribute)");
-  StateRecord piece;
-  const hsize_t n = read_counters(reader, piece);
-  if (n == 0) { // one empty piece, for the counters
-    visit(piece);
-    return;
-  }
-  std::vector<double> x, v;
-  piece_rows = std::max<std::size_t>(1, piece_rows);
-  for (hsize_t first = 0; first < n; first += piece_rows) {
-    const hsize_t count = std::min<hsize_t>(piece_rows, n - first);
-    read_particles_and_fields(reader, n, first, count, false, piece, x, v);
-    if (!visit(piece)) return;
-  }
-}
+namespace {
 
-Snapshot read_snapshot(const std::string& path) {
+// Opens the file at `path` read-only as a revsph snapshot of a version this
+// program reads and gives body(reader, version) its reader; throws
+// InputError "path: what" for a file that is none.
+template <class Body>
+auto with_snapshot_file(const std::string& path, Body&& body) {
   silence_hdf5();
   struct stat info {};
   if (stat(path.c_str(), &info) != 0) throw InputError(path + ": cannot open the snapshot file");
   if (H5Fis_hdf5(path.c_str()) <= 0) throw InputError(path + ": not an HDF5 file (truncated or corrupted?)");
   Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   if (file < 0) throw InputError(path + ": cannot open as HDF5 (truncated or corrupted?)");
-  Reader reader{path, file};
+  const Reader reader{path, file};
   if (reader.text("format") != "revsph-snapshot") reader.fail("not a revsph snapshot (format attribute)");
   const long long version = reader.integer("format_version");
   if (version < 1 || version > snapshot_format_version) {
     reader.fail("snapshot format version " + std::to_string(version) + ", this program reads 1 to " + std::to_string(snapshot_format_version));
   }
-  Snapshot snapshot;
-  StateRecord& state = snapshot.state;
-  read_metadata(reader, version, snapshot.metadata);
-  const hsize_t n = read_counters(reader, state);
-  {
+  return body(reader, version);
+}
+
+} // namespace
+
+void read_fields_in_pieces(const std::string& path, std::size_t piece_rows, const std::function<bool(const StateRecord&)>& visit) {
+  with_snapshot_file(path, [&](const Reader& reader, long long) {
+    StateRecord piece;
+    const hsize_t n = read_counters(reader, piece);
+    if (n == 0) { // one empty piece, for the counters
+      visit(piece);
+      return;
+    }
     std::vector<double> x, v;
-    read_particles_and_fields(reader, n, 0, n, true, state, x, v);
-  }
-  read_state_group(reader, n, state);
-  for (hsize_t i = 0; i < n; ++i) {
-    if (state.id[i] != static_cast<std::int64_t>(i)) reader.fail("particle ids are not 0..N-1 in order");
-  }
-  if (reader.has_link("sponge")) {
-    state.sponge_buffer_x = reader.buffers("sponge/buffer_x", "sponge/buffer_x_offsets", n);
-    state.sponge_buffer_z = reader.buffers("sponge/buffer_z", "sponge/buffer_z_offsets", n);
-    state.damped_particle_steps = reader.group_integer("sponge", "damped_particle_steps");
-  }
-  read_conveyor(reader, n, state.conveyor);
-  verify_hashes(reader, version, state, snapshot.metadata);
-  return snapshot;
+    const std::size_t rows = std::max<std::size_t>(1, piece_rows);
+    for (hsize_t first = 0; first < n; first += rows) {
+      const hsize_t count = std::min<hsize_t>(rows, n - first);
+      read_particles_and_fields(reader, n, first, count, false, piece, x, v);
+      if (!visit(piece)) return;
+    }
+  });
+}
+
+SnapshotHeader read_snapshot_header(const std::string& path) {
+  return with_snapshot_file(path, [&](const Reader& reader, long long version) {
+    SnapshotHeader header;
+    read_metadata(reader, version, header.metadata);
+    header.particles = static_cast<std::size_t>(read_counters(reader, header.counters));
+    return header;
+  });
+}
+
+Snapshot read_snapshot(const std::string& path) {
+  return with_snapshot_file(path, [&](const Reader& reader, long long version) {
+    Snapshot snapshot;
+    StateRecord& state = snapshot.state;
+    read_metadata(reader, version, snapshot.metadata);
+    const hsize_t n = read_counters(reader, state);
+    {
+      std::vector<double> x, v;
+      read_particles_and_fields(reader, n, 0, n, true, state, x, v);
+    }
+    read_state_group(reader, n, state);
+    for (hsize_t i = 0; i < n; ++i) {
+      if (state.id[i] != static_cast<std::int64_t>(i)) reader.fail("particle ids are not 0..N-1 in order");
+    }
+    if (reader.has_link("sponge")) {
+      state.sponge_buffer_x = reader.buffers("sponge/buffer_x", "sponge/buffer_x_offsets", n);
+      state.sponge_buffer_z = reader.buffers("sponge/buffer_z", "sponge/buffer_z_offsets", n);
+      state.damped_particle_steps = reader.group_integer("sponge", "damped_particle_steps");
+    }
+    read_conveyor(reader, n, state.conveyor);
+    verify_hashes(reader, version, state, snapshot.metadata);
+    return snapshot;
+  });
 }
 
 } // namespace revsph

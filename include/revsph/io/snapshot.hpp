@@ -68,6 +68,17 @@ void write_snapshot(const std::string& path, const StateRecord& header, std::siz
 // InputError "path: what".
 Snapshot read_snapshot(const std::string& path);
 
+// The metadata and counters (steps, direction, width, quanta) of the
+// snapshot at `path` and its particle count, without its rows and without
+// checking its hashes: for listing the snapshots of a folder. Throws
+// InputError "path: what" for a file that is not a snapshot this program reads.
+struct SnapshotHeader {
+  SnapshotMetadata metadata;
+  StateRecord counters; // no rows
+  std::size_t particles = 0;
+};
+SnapshotHeader read_snapshot_header(const std::string& path);
+
 // The fields a picture needs (/fields x, v, rho, P and /particles id,
 // kind) of the snapshot at `path`, `piece_rows` particles at a time:
 // visit(piece) for each piece in id order until it returns false, the
