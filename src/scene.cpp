@@ -127,6 +127,13 @@ std::string toml_string(const std::string& text) {
   return out + "\"";
 }
 
+// The run's length is one value, time.steps or time.until: set as either
+// key (by a --set, or by a scene over its base), it replaces the other.
+void replace_run_length(toml::table& time, const std::string& key_set) {
+  if (key_set == "steps") time.erase("until");
+  if (key_set == "until") time.erase("steps");
+}
+
 // Applies one "section.key=value" override to the parsed document. The
 // value is read as TOML; if that fails, as a bare string.
 void apply_override(toml::table& document, const std::string& assignment) {
@@ -175,6 +182,7 @@ void apply_override(toml::table& document, const std::string& assignment) {
   toml::node* value = parsed.get("value");
   table->insert_or_assign(parts.back(), std::move(*value));
   // insert_or_assign keeps the source of the moved node: "--set ..." line 1.
+  if (parts[0] == "time") replace_run_length(*table, parts[1]);
 }
 
 void check_positive(SectionReader& reader, const std::string& key, double value) {
@@ -373,6 +381,11 @@ void read_time(const SceneDocument& reader, Scene& scene) {
   if (!(scene.courant > 0 && scene.courant <= 2.0)) time.fail("courant", "must be in (0, 2]");
   scene.steps = time.integer("steps", defaults().steps);
   if (scene.steps < 0) time.fail("steps", "must not be negative");
+  if (time.has("until")) {
+    if (time.has("steps")) time.fail("until", "the run's length is given twice: keep time.until (s) or time.steps, not both");
+    scene.until = time.number("until", 0.0);
+    if (!(scene.until >= 0 && scene.until <= 1e15)) time.fail("until", "must be a time from 0 to 1e15 s");
+  }
   scene.check_stability = time.boolean("check_stability", defaults().check_stability);
   scene.energy_tolerance = time.number("energy_tolerance", defaults().energy_tolerance);
   if (scene.energy_tolerance < 0) time.fail("energy_tolerance", "must not be negative (0 switches the check off)");
@@ -857,7 +870,11 @@ void merge_over(toml::table& base, toml::table& top) {
   for (auto&& [key, node] : top) {
     toml::node* below = base.get(key);
     if (below && below->is_table() && node.is_table()) {
-      for (auto&& [inner_key, value] : *node.as_table()) below->as_table()->insert_or_assign(inner_key, std::move(value));
+      toml::table& section = *below->as_table();
+      if (key == "time") {
+        for (auto&& [inner_key, value] : *node.as_table()) replace_run_length(section, std::string(inner_key.str()));
+      }
+      for (auto&& [inner_key, value] : *node.as_table()) section.insert_or_assign(inner_key, std::move(value));
     } else {
       base.insert_or_assign(key, std::move(node));
     }
@@ -1026,7 +1043,7 @@ std::string canonical_form(const toml::table& document) {
     if (about->empty()) trajectory.erase("scene");
   }
   if (toml::table* time = trajectory["time"].as_table()) {
-    for (const char* key : {"steps", "check_stability", "energy_tolerance", "energy_check_every"}) time->erase(key);
+    for (const char* key : {"steps", "until", "check_stability", "energy_tolerance", "energy_check_every"}) time->erase(key);
   }
   std::ostringstream out;
   out << toml::toml_formatter(trajectory);

@@ -2,6 +2,7 @@
 # What a user meets on a bad day: scenes too big for the machine, names that
 # would leave the output folder, long scene files, restarts into a used
 # folder, double_double snapshots, numbers out of range on the command line,
+# a run's length given twice or past 10^15 steps,
 # smuggled keys, a folder given as the scene. Every refusal is one line on
 # stderr with exit code 2 and leaves no file behind.
 . "$(dirname "$0")/cli_helpers.sh" "$@"
@@ -121,6 +122,24 @@ printf '# only a comment\n\n' > comment.toml
 refused case_comment_only 'comment.toml: the scene is empty' info comment.toml
 rmdir folder.toml
 rm -f empty.toml comment.toml
+
+# ---- time.until: the run's length in s; a restart without --steps ends there too ----
+"$revsph" run "$scene" --set time.until=0.05 --set output.every_steps=20 --out timed --json > timed.json 2> /dev/null
+check "time.until: the run ends at the first step at or past it" \
+  python3 -c "import sys; t, dt = $(field timed.json time), $(field timed.json dt); sys.exit(0 if t >= 0.05 - 1e-12 and t - dt < 0.05 else 1)"
+middle=$(ls timed/dam_break_coarse_0000000[1-9]*.h5 | head -1)
+"$revsph" run --restart "$middle" --no-output --json > timed_rest.json 2> /dev/null
+check "time.until: a restart without --steps ends at the scene's time, on the run's bits" \
+  [ "$(field timed_rest.json state_hash)" = "$(field timed.json state_hash)" ]
+"$revsph" run "$scene" --steps "$(field timed.json steps_done)" --no-output --json > counted.json 2> /dev/null
+check "time.until: the same bits as the step count it stands for" [ "$(field counted.json state_hash)" = "$(field timed.json state_hash)" ]
+"$revsph" run "$scene" --steps "$(( $(field timed.json steps_done) - 1 ))" --no-output --json > short.json 2> /dev/null
+check "control: one step fewer ends on other bits" [ "$(field short.json state_hash)" != "$(field timed.json state_hash)" ]
+printf '[scene]\nbase = "%s"\n[time]\nsteps = 5\nuntil = 1.0\n' "$scene" > twice.toml
+refused until_twice "twice.toml:5: time.until: the run's length is given twice" info twice.toml
+refused until_too_many_steps 'time.until = .* s needs more than 10\^15 steps' info "$scene" --set time.until=1e15 --set time.dt=1e-6 \
+  --set time.check_stability=false
+rm -rf timed twice.toml
 
 # ---- a run and three restarts into one folder: one time series, one chain ----
 # A different run's snapshots (another spacing) are in the folder first.

@@ -380,6 +380,33 @@ TEST_CASE("an isothermal gas takes material.sound_speed and runs reversibly") {
   CHECK(error_of(text, {"material.gamma=1.4"}).find("material.gamma: only for eos = \"ideal_gas\"") != std::string::npos);
 }
 
+TEST_CASE("time.until: the run's length in s in place of time.steps; set as either, it replaces the other") {
+  const Scene counted = parse_scene_text(good, "scene.toml", {});
+  CHECK(counted.steps == 10);
+  CHECK(counted.until == -1.0); // not given: time.steps is the length
+  // A --set of one replaces the file's other.
+  const Scene timed = parse_scene_text(good, "scene.toml", {"time.until=2.5"});
+  CHECK(timed.until == 2.5);
+  const Scene recounted = parse_scene_text(good, "scene.toml", {"time.until=2.5", "time.steps=7"});
+  CHECK(recounted.until == -1.0);
+  CHECK(recounted.steps == 7);
+  // The T-REX scenes give their length in s over a base that counts steps.
+  const Scene trex = parse_scene_file((std::filesystem::path(REVSPH_CASES_DIR) / "trex_baseline.toml").string(), {});
+  CHECK(trex.until == 14400.0);
+  // The length does not decide the trajectory: the state hash's scene text is the same.
+  CHECK(timed.canonical_text == counted.canonical_text);
+  // Control: a value that does decide it changes the text.
+  CHECK(parse_scene_text(good, "scene.toml", {"time.courant=0.05"}).canonical_text != counted.canonical_text);
+  // Both in one file: refused at the line of until.
+  std::string both = good;
+  both.replace(both.find("steps = 10"), 10, "steps = 10\nuntil = 1.0");
+  const std::string message = error_of(both);
+  check_one_line(message);
+  CHECK(message == "scene.toml:18: time.until: the run's length is given twice: keep time.until (s) or time.steps, not both");
+  check_refused(good, {"time.until=-1.0"}, "time.until: must be a time from 0 to 1e15 s");
+  check_refused(good, {"time.until=\"long\""}, "time.until");
+}
+
 TEST_CASE("a scene builds on a base scene: its keys override the base's, errors name the file that has the key") {
   const auto folder = std::filesystem::temp_directory_path() / ("revsph_base_" + std::to_string(::getpid()));
   std::filesystem::create_directories(folder / "common");

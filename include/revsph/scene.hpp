@@ -54,7 +54,7 @@ struct Scene {
   // TOML form (keys sorted, comments and layout dropped, numbers in their
   // shortest exact form), without the keys that decide nothing of the
   // trajectory ([output], [scene] name and description, time.steps,
-  // check_stability, energy_tolerance, energy_check_every): what the state
+  // time.until, check_stability, energy_tolerance, energy_check_every): what the state
   // hash covers of the scene.
   std::string canonical_text;
 
@@ -113,6 +113,7 @@ struct Scene {
   double dt = 0.0;        // s; 0 means from the Courant number
   double courant = 0.1;   // dt = courant * R / c
   long long steps = 1000; // default step count for run and roundtrip
+  double until = -1.0;    // time.until, s: the simulated time a run reaches in place of `steps`; -1: not given
   bool check_stability = true; // refuse dt above stability_limit()
   // Energy blow-up check (energy_watch.hpp): every energy_check_every steps
   // the run stops when |E - E0| / scale exceeds energy_tolerance.

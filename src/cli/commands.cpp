@@ -208,6 +208,37 @@ int guarded(Body&& body) {
   }
 }
 
+// The steps from `now` (s) to the simulated time `until` at dt (s): none
+// for a time already passed; InputError past max_steps.
+long long steps_until(double until, double now, double dt, const std::string& what) {
+  const double count = std::ceil((until - now) / dt - 1e-9);
+  if (!(count <= static_cast<double>(max_steps))) {
+    std::ostringstream text;
+    text << what << " = " << until << " s needs more than 10^15 steps of dt = " << dt << " s";
+    throw InputError(text.str());
+  }
+  return std::max(0LL, static_cast<long long>(count));
+}
+
+// The steps `run` takes: --steps; else to --until; else to the scene's
+// time.until (from the state's own time, so a restart ends where the
+// scene does); else the scene's time.steps.
+long long run_steps(const RunContext& context, const RunOptions& options) {
+  const Engine& engine = *context.engine;
+  if (options.steps >= 0) return options.steps;
+  if (options.until >= 0) return steps_until(options.until, engine.time(), engine.info().dt, "--until");
+  if (context.scene.until >= 0) return steps_until(context.scene.until, engine.time(), engine.info().dt, "time.until");
+  return context.scene.steps;
+}
+
+// The steps each way of `roundtrip`: --steps; else the scene's time.until
+// as a count from t = 0; else its time.steps.
+long long roundtrip_steps(const RunContext& context, const RunOptions& options) {
+  if (options.steps >= 0) return options.steps;
+  if (context.scene.until >= 0) return steps_until(context.scene.until, 0.0, context.engine->info().dt, "time.until");
+  return context.scene.steps;
+}
+
 void print_outputs(const RunContext& context, const std::string& picture) {
   if (!context.output->enabled()) return;
   std::printf("output in %s/: snapshots %s_*.h5 (series %s.xmf for ParaView), time series %s_timeseries.csv\n",
@@ -230,10 +261,7 @@ int command_run(const CommonOptions& common, const RunOptions& options) {
   return guarded([&] {
     RunContext context = open_run_context(common, true);
     Engine& engine = *context.engine;
-    long long steps = options.steps >= 0 ? options.steps : context.scene.steps;
-    if (options.until >= 0) {
-      steps = std::max(0LL, static_cast<long long>(std::ceil((options.until - engine.time()) / engine.info().dt - 1e-9)));
-    }
+    const long long steps = run_steps(context, options);
     describe(context);
     install_stop_signals(engine);
     const auto momentum_initial = engine.total_momentum();
@@ -354,7 +382,7 @@ int command_roundtrip(const CommonOptions& common, const RunOptions& options) {
   return guarded([&] {
     RunContext context = open_run_context(common, true);
     Engine& engine = *context.engine;
-    const long long steps = options.steps >= 0 ? options.steps : context.scene.steps;
+    const long long steps = roundtrip_steps(context, options);
     const bool backward_first = context.restarted;
     describe(context);
     install_stop_signals(engine);
@@ -438,6 +466,9 @@ int command_info(const CommonOptions& common) {
     std::printf("dt %.6g s (%s; stability estimate %.6g s); integrator %s (order %d); %lld cells\n", info.dt,
                 scene.dt > 0 ? "set by the scene" : "Courant estimate courant * R / c", scene.stability_limit(),
                 integrator_name(scene.integrator).c_str(), integrator_order(scene.integrator), static_cast<long long>(info.cells));
+    const long long length = run_steps(context, RunOptions{});
+    std::printf("run length %lld steps, %.6g s (%s)\n", length, static_cast<double>(length) * info.dt,
+                scene.until >= 0 ? "to the scene's time.until" : "the scene's time.steps");
     if (!is_floating(info.lattice.width)) {
       // A drift is an odd number of dq: slower particles still move 1 dq.
       std::printf("smallest drift dq/dt = %.3g m/s: slower motion is not resolved, a rest state jitters at about half that\n",

@@ -76,14 +76,14 @@ int main(int argc, char** argv) {
 
   CLI::App* run_command = app.add_subcommand("run", "advance a scene, writing snapshots, a time series and a picture");
   add_common(run_command, true);
-  auto* steps = run_command->add_option("--steps", run.steps, "steps to run (default: the scene's time.steps)")->check(whole_number(0, max_steps, "a step count"));
+  auto* steps = run_command->add_option("--steps", run.steps, "steps to run (default: to the scene's time.until, else its time.steps)")->check(whole_number(0, max_steps, "a step count"));
   auto* until = run_command->add_option("--until", run.until, "simulated time to reach, s")->check(time_value(max_until));
   steps->excludes(until);
 
   CLI::App* roundtrip_command = app.add_subcommand(
       "roundtrip", "forward N steps, flip momenta, N steps, flip, compare every integer (from --restart: backward first)");
   add_common(roundtrip_command, true);
-  roundtrip_command->add_option("--steps", run.steps, "steps each way (default: the scene's time.steps)")
+  roundtrip_command->add_option("--steps", run.steps, "steps each way (default: the scene's time.until from t = 0, else its time.steps)")
       ->check(whole_number(0, max_steps, "a step count"));
 
   CLI::App* info_command = app.add_subcommand("info", "particles, lattice width and quanta and why, dt, reversibility");
