@@ -67,12 +67,15 @@ def even_steps(start, end, dt):
     return [(end - start) / steps] * steps if steps > 0 else []
 
 
-def runge_kutta4_step(rates, fields, h):
-    """One classical Runge-Kutta 4 step of d(fields)/dt = rates(*fields) over h: the new fields."""
-    k1 = rates(*fields)
-    k2 = rates(*(f + 0.5 * h * k for f, k in zip(fields, k1)))
-    k3 = rates(*(f + 0.5 * h * k for f, k in zip(fields, k2)))
-    k4 = rates(*(f + h * k for f, k in zip(fields, k3)))
+def runge_kutta4_step(rates, fields, h, time=None):
+    """One classical Runge-Kutta 4 step of d(fields)/dt = rates(*fields) over h: the new fields. With
+    `time` (the step's start) the rates depend on it too: rates(t, *fields) at t, t + h/2 and t + h."""
+    rates_at = (lambda _, *f: rates(*f)) if time is None else rates
+    t = 0.0 if time is None else time
+    k1 = rates_at(t, *fields)
+    k2 = rates_at(t + 0.5 * h, *(f + 0.5 * h * k for f, k in zip(fields, k1)))
+    k3 = rates_at(t + 0.5 * h, *(f + 0.5 * h * k for f, k in zip(fields, k2)))
+    k4 = rates_at(t + h, *(f + h * k for f, k in zip(fields, k3)))
     return tuple(f + h / 6.0 * (a + 2 * b + 2 * c + d) for f, a, b, c, d in zip(fields, k1, k2, k3, k4))
 
 

@@ -7,7 +7,8 @@ linear_transient solves the linear initial-value problem and long_model the
 steady finite-amplitude one; neither has the nonlinear start-up that an SPH
 run at N h_m/U = 0.3 or more is. This model integrates the 2D anelastic
 equations with their nonlinear advection, in the periodic channel with the
-scene's lid and sponge, from the same impulsive start.
+scene's lid and sponge, from the same start (impulsive, or ramped as the
+scene's flow.ramp_time).
 
 Model (isothermal base state: rho_bar = rho0 exp(-z/H), constant N):
   rho_bar u' = d(psi)/dz, rho_bar w = -d(psi)/dx  (mass conserved:
@@ -19,7 +20,10 @@ Model (isothermal base state: rho_bar = rho0 exp(-z/H), constant N):
   u = U + u'; the sponge tau(z) = alpha sin^2(pi/2 (z - z_b)/(z_t - z_b))
   damps u' and w as in the scene; psi = -rho0 U h(x) at z = 0 (w = U dh/dx:
   the ground enters as in linear theory, at z = 0, not at z = h), psi = 0 at
-  the lid. Impulsive start: eta = b = 0 at t = 0, the potential flow.
+  the lid. Impulsive start: eta = b = 0 at t = 0, the potential flow. With
+--ramp-time T the background flow is U s(t) instead, s = sin^2(pi t/2T) up
+to T and 1 after (the scene's flow.ramp_time: a uniform acceleration, so no
+vorticity of its own), and the ground's psi and the advection follow it.
 The ground is the level z = 0 with w = U dh/dx on it, as in linear theory:
 its parcels stay on it, so nothing is carried vertically there. Linearised
 about U this is linear_transient's model (the self-check compares the
@@ -47,7 +51,7 @@ the wave steep aloft.
     /usr/bin/python3 tools/nonlinear_transient.py --height 306.5 --until 28800 --every 900 \\
         --out RESULT.npz [--period 400000 --crest 200000] [--dx 250] [--dz 100] [--dt 4]
         [--seed-amplitude 0.05 --seed-time 10800 [--seed-shortest 3000 --seed-longest 16000]]
-        [--hyper-time 600]
+        [--hyper-time 600] [--ramp-time 1800]
     /usr/bin/python3 tools/nonlinear_transient.py --self-check
 
 --seed-amplitude adds, at --seed-time, a vertical velocity of that rms
@@ -76,8 +80,9 @@ from .linear_transient import CP, G, R, RHO0, T0, even_steps, runge_kutta4_step,
 class Channel:
     def __init__(self, flow=20.0, height=306.5, half_width=10000.0, crest=200000.0, period=400000.0,
                  lid=26000.0, sponge_bottom=19000.0, sponge_rate=0.005, temperature=T0,
-                 dx=250.0, dz=100.0, diffusion=1.0, hyper_time=600.0):
+                 dx=250.0, dz=100.0, diffusion=1.0, hyper_time=600.0, ramp_time=0.0):
         self.U = flow
+        self.ramp_time = ramp_time
         self.N = G / math.sqrt(CP * temperature)
         self.H = R * temperature / G
         self.nu = diffusion
@@ -98,13 +103,29 @@ class Channel:
         # advection sends to the grid's cut-off is taken out there (an inviscid spectral model piles
         # it up and blows up); at a quarter of k_c it acts 256 times slower.
         self.hyper = (self.k / self.k[self.nx // 3]) ** 4 / hyper_time
-        self.ground_psi = rfft(-RHO0 * flow * self.terrain)
+        self.full_ground_psi = rfft(-RHO0 * flow * self.terrain)
+        self._at_time(0.0)
         tau, tau_slope = sponge_profile(self.z, sponge_bottom, lid, sponge_rate)
         self.tau, self.tau_slope = tau[:, None], tau_slope[:, None]
         self._factor_streamfunction()
         self.eta_hat = np.zeros((self.levels + 1, len(self.k)), complex)  # the state: modes along x
         self.b_hat = np.zeros_like(self.eta_hat)
         self.time = 0.0
+
+    def flow_fraction(self, time):
+        """s(t): the background flow is U s(t), s = sin^2(pi t / 2T) up to the ramp time T, then 1 (the
+        scene's flow.ramp_time); 1 from the start for the impulsive start (T = 0)."""
+        if self.ramp_time <= 0.0 or time >= self.ramp_time:
+            return 1.0
+        if time <= 0.0:
+            return 0.0
+        return math.sin(0.5 * math.pi * time / self.ramp_time) ** 2
+
+    def _at_time(self, time):
+        """The background flow U s(t) and the ground's streamfunction of time t."""
+        fraction = self.flow_fraction(time)
+        self.speed_now = self.U * fraction
+        self.ground_psi = self.full_ground_psi * fraction
 
     def _factor_streamfunction(self):
         """psi_zz + psi_z/H - k^2 psi = rho_bar eta on the interior levels, per mode a tridiagonal
@@ -158,7 +179,7 @@ class Channel:
         ik = 1j * self.k
         eta, b = irfft(eta_hat, n=self.nx, axis=1), irfft(b_hat, n=self.nx, axis=1)
         eta_x, b_x = irfft(ik * eta_hat, n=self.nx, axis=1), irfft(ik * b_hat, n=self.nx, axis=1)
-        speed = self.U + u
+        speed = self.speed_now + u
         # The ground is the level z = 0 with w = U dh/dx on it (linear theory's boundary): its parcels
         # stay on it, so nothing is carried vertically there (and no inflow from below is needed).
         lifting = w.copy()
@@ -179,12 +200,16 @@ class Channel:
     def advance(self, until, dt):
         if until <= self.time:
             return
+        def rates_at(time, eta_hat, b_hat):
+            self._at_time(time)
+            return self._rates(eta_hat, b_hat)
         for h in even_steps(self.time, until, dt):
-            self.eta_hat, self.b_hat = runge_kutta4_step(self._rates, (self.eta_hat, self.b_hat), h)
+            self.eta_hat, self.b_hat = runge_kutta4_step(rates_at, (self.eta_hat, self.b_hat), h, time=self.time)
             if not np.all(np.isfinite(self.eta_hat)):
                 raise FloatingPointError(f"the grid model blew up before t = {self.time + h:.0f} s")
             self.time += h
         self.time = until
+        self._at_time(self.time)
 
     def seed(self, amplitude, shortest=3000.0, longest=16000.0, seed=1):
         """Adds a vertical velocity of rms `amplitude` (m/s) at wavelengths from shortest to longest:
@@ -221,7 +246,7 @@ def run(args):
     model = Channel(flow=args.flow, height=args.height, half_width=args.half_width, crest=args.crest,
                     period=args.period, lid=args.lid, sponge_bottom=args.sponge_bottom,
                     sponge_rate=args.sponge_rate, dx=args.dx, dz=args.dz, diffusion=args.diffusion,
-                    hyper_time=args.hyper_time)
+                    hyper_time=args.hyper_time, ramp_time=args.ramp_time)
     times = np.arange(0.0, args.until + 0.5 * args.every, args.every)
     if args.seed_amplitude > 0.0 and not np.any(np.isclose(times, args.seed_time)):
         raise SystemExit(f"nonlinear_transient.py: --seed-time {args.seed_time} is not one of the output times")
@@ -295,6 +320,8 @@ def main(argv=None):
     p.add_argument("--until", type=float, default=18000.0, help="s")
     p.add_argument("--every", type=float, default=900.0, help="output interval, s")
     p.add_argument("--hyper-time", type=float, default=600.0, help="s, the hyperdiffusion's damping time at the cut-off")
+    p.add_argument("--ramp-time", type=float, default=0.0,
+                   help="T, s: the flow grows from rest to U as sin^2(pi t / 2T) (the scene's flow.ramp_time); 0: impulsive")
     p.add_argument("--seed-amplitude", type=float, default=0.0, help="rms w of the seed, m/s (0: none)")
     p.add_argument("--seed-shortest", type=float, default=3000.0, help="m, the seed's shortest wavelength")
     p.add_argument("--seed-longest", type=float, default=16000.0, help="m, the seed's longest wavelength")
