@@ -28,10 +28,10 @@ import sys
 
 import numpy as np
 
-from revsph_tools.mountain_waves import Linear, LongForm, bin_mean, pattern_metrics, wrap
+from revsph_tools.mountain_waves import bin_mean, pattern_metrics, wrap
 
 sys.path.insert(0, "bench/trex_baseline")
-from trex_grid_reference import BIN_X, BIN_Z, grid_flux  # noqa: E402
+from trex_grid_reference import BIN_X, BIN_Z, flux_text, grid_flux, steady_references  # noqa: E402
 
 
 def main():
@@ -54,9 +54,7 @@ def main():
     inside = columns[None, :] & (z[:, None] <= args.top) & (z[:, None] >= terrain[None, :])
     grid_x = np.broadcast_to(dx[None, :], inside.shape)[inside]
     grid_z = np.broadcast_to(z[:, None], inside.shape)[inside]
-    references = {"hydrostatic linear": Linear(flow, height, half_width, form="hydrostatic"),
-                  "Long, Boussinesq (long)": LongForm(flow, height, half_width, form="long"),
-                  "Long, density-scaled": LongForm(flow, height, half_width, form="long_density")}
+    references = steady_references(flow, height, half_width)
     reference_w = {name: form.vertical_velocity(grid_x, grid_z) for name, form in references.items()}
     ex = np.arange(-args.window, args.window + 1e-9, BIN_X)
     ez = np.arange(0.0, args.top + 1e-9, BIN_Z)
@@ -77,9 +75,7 @@ def main():
             metrics = pattern_metrics(binned_grid[ok], binned_reference[ok])
             print(f"against {name}: grid model {metrics[0]:.3f} / {metrics[1]:.3f} / {metrics[2]:.2f}")
         flux = grid_flux(data, indices, references, top=args.top)
-        print(f"grid model's M(z)/M_L over 1 km to {args.top / 1000:.0f} km: mean {flux['mean']:.3f} (min {flux['min']:.3f})"
-              + "".join(f"; over {name}'s: mean {ratio:.3f} (min {least:.3f}), {within:.0f}% of the 500 m bands within 10%"
-                        for name, (ratio, least, within) in flux["references"].items()))
+        print(flux_text(flux, args.top))
     return 0
 
 

@@ -96,6 +96,20 @@ def grid_flux(data, indices, references, top=19000.0):
     return result
 
 
+def steady_references(flow, height, half_width):
+    """The steady flows both scripts score against, by name."""
+    return {"hydrostatic linear": Linear(flow, height, half_width, form="hydrostatic"),
+            "Long, Boussinesq (long)": LongForm(flow, height, half_width, form="long"),
+            "Long, density-scaled": LongForm(flow, height, half_width, form="long_density")}
+
+
+def flux_text(flux, top):
+    """grid_flux's result as one line."""
+    return (f"grid model's M(z)/M_L over 1 km to {top / 1000:.0f} km: mean {flux['mean']:.3f} (min {flux['min']:.3f})"
+            + "".join(f"; over {name}'s: mean {ratio:.3f} (min {least:.3f}), {within:.0f}% of the 500 m bands within 10%"
+                      for name, (ratio, least, within) in flux["references"].items()))
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("run")
@@ -141,9 +155,7 @@ def main():
         print(f"{time / 3600.0:.2f}," + ",".join(",".join(f"{c[k]:.3f}" for c in columns) for k in range(len(LAYERS_KM))))
 
     flow, half_width = scene["flow"]["velocity"], scene["terrain"]["half_width"]
-    references = {"hydrostatic linear": Linear(flow, height, half_width, form="hydrostatic"),
-                  "Long, Boussinesq (long)": LongForm(flow, height, half_width, form="long"),
-                  "Long, density-scaled": LongForm(flow, height, half_width, form="long_density")}
+    references = steady_references(flow, height, half_width)
     ex = np.arange(-args.window, args.window + 1e-9, BIN_X)
     ez = np.arange(0.0, args.top + 1e-9, BIN_Z)
     for start, end in zip(args.windows[::2], args.windows[1::2]):
@@ -173,9 +185,7 @@ def main():
             print(f"against {name}: grid model {grid_metrics[0]:.3f} / {grid_metrics[1]:.3f} / "
                   f"{grid_metrics[2]:.2f}, run {run_metrics[0]:.3f} / {run_metrics[1]:.3f} / {run_metrics[2]:.2f}")
         flux = grid_flux(data, [grid_index(t) for t, _, _ in samples], references)
-        print(f"grid model's M(z)/M_L over 1 km to {args.top / 1000:.0f} km: mean {flux['mean']:.3f} (min {flux['min']:.3f})"
-              + "".join(f"; over {name}'s: mean {ratio:.3f} (min {least:.3f}), {within:.0f}% of the 500 m bands within 10%"
-                        for name, (ratio, least, within) in flux["references"].items()))
+        print(flux_text(flux, args.top))
     return 0
 
 
