@@ -90,5 +90,16 @@ endif()
 # The longest tests first (ctest -j starts higher costs first, also in a
 # fresh build with no timing history), so they run beside the short ones.
 set_tests_properties(verify_aarch64 PROPERTIES COST 1000)
-set_tests_properties(cli_mpi PROPERTIES COST 900)
+# The MPI checks run alone: 3 and 4 ranks on 2 cores wait on each other at
+# every exchange, and beside another test each wait is a lost time slice
+# (95 s alone, 280-370 s beside the other tests).
+set_tests_properties(cli_mpi PROPERTIES COST 900 RUN_SERIAL TRUE)
 set_tests_properties(verify_clang PROPERTIES COST 800)
+
+# ctest -j 2 runs two tests at once on the 2 cores, most of them with 2
+# OpenMP threads: threads that wait at a barrier sleep instead of spinning,
+# so a thread whose partner lost its core does not burn the other test's
+# time (the aarch64 verify under qemu beside one busy process: 116 s
+# instead of 187 s). The results do not depend on it.
+get_property(revsph_all_tests DIRECTORY PROPERTY TESTS)
+set_property(TEST ${revsph_all_tests} APPEND PROPERTY ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
