@@ -394,4 +394,32 @@ TEST_CASE("conveyed over the ridge, the ground's wall keeps the rest pressure of
   CHECK(worst_deep < 40.0);
   CHECK(worst < 300.0);
 }
+
+TEST_CASE("a restart from a record without the conveyor's table calibrates as a fresh set-up does") {
+  // A restart skips the density matching; a record that lacks the table
+  // (snapshots written before they kept it) takes a fresh set-up's.
+  const Scene scene = case_scene("trex_baseline", {"domain.size=[60000.0,26000.0]", "terrain.crest=30000.0",
+                                                   "particles.spacing=1000.0", "initial.relaxation_steps=20",
+                                                   "initial.density_matching_sweeps=10"});
+  auto whole = make_engine(scene);
+  whole->advance(40);
+  auto first = make_engine(scene);
+  first->advance(20);
+  StateRecord middle = first->export_state();
+  REQUIRE_FALSE(middle.conveyor.empty());
+  StateRecord without_table = middle;
+  without_table.conveyor = ConveyorTable{};
+  auto restarted = make_engine(scene, EngineStart::restart);
+  restarted->import_state(std::move(without_table));
+  restarted->advance(20);
+  CHECK(restarted->state_hash() == whole->state_hash());
+  // Control: a table calibrated on other masses (every wall column's mass
+  // a millionth heavier) ends on other bits.
+  StateRecord other_table = middle;
+  for (auto& mass : other_table.conveyor.mass) mass *= 1.0 + 1e-6;
+  auto miscalibrated = make_engine(scene, EngineStart::restart);
+  miscalibrated->import_state(std::move(other_table));
+  miscalibrated->advance(20);
+  CHECK(miscalibrated->state_hash() != whole->state_hash());
+}
 } // TEST_SUITE

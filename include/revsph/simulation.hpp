@@ -217,7 +217,15 @@ private:
   // The conveyor calibration a state holds replaces the one this setup
   // computed; a state without one (an older snapshot) keeps it.
   void import_calibration(const StateRecord& record) {
-    if (record.conveyor.empty()) return;
+    if (record.conveyor.empty()) {
+      // A snapshot written before snapshots kept the table: the one a
+      // fresh set-up of the scene calibrates (every rank builds it).
+      if (scene_.terrain.enabled) {
+        const Simulation fresh(scene_, info_.lattice, EngineStart::fresh);
+        atmosphere_.walls.use_calibration(fresh.atmosphere_.walls.calibration());
+      }
+      return;
+    }
     if (!scene_.terrain.enabled) throw InputError("restart: the state holds a conveyor calibration, the scene has no terrain");
     atmosphere_.walls.use_calibration(record.conveyor);
   }

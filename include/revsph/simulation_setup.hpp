@@ -84,13 +84,16 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
   state_.allocate_buffers();
 
   // Per-particle constants from the initial SPH density on the lattice.
+  // A restart takes the masses, constants and the conveyor's calibration
+  // from its record, so it skips the density matching that sets them (and
+  // calibrates only for a record without the table: import_calibration).
   auto density_again = [&](LatticeState<Dim, Number>& state) { forces_.density_at_positions(state, failure_, 0); };
   density_again(state_);
-  if (scene.density_matching_sweeps > 0) {
+  if (scene.density_matching_sweeps > 0 && start == EngineStart::fresh) {
     info_.setup_steps.push_back(match_profile_density(state_, density_again, scene, scene.density_matching_sweeps));
   }
   assign_eos_constants(scene, forces_, state_, hydrostatic_by_id, entropy_by_id);
-  if (scene.terrain.enabled) atmosphere_.walls.calibrate(state_, scene.spacing, over_ranks);
+  if (scene.terrain.enabled && start == EngineStart::fresh) atmosphere_.walls.calibrate(state_, scene.spacing, over_ranks);
   if (scene.density_method == DensityMethod::continuity) {
     // From here on the summation density at t = 0 is the state's start value.
     state_.continuity = true;
