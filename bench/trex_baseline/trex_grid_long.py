@@ -9,10 +9,10 @@ in the window, binned 2 km by 500 m as trex_long_scores.py bins the
 particles, against the steady references of tools/mountain_waves.py
 (hydrostatic linear, Long's Boussinesq form, Long's density-scaled form):
 correlation / relative rms error / peak ratio. Then the grid model's
-momentum flux M(z)/M_L over the window and over each Long form's, and
-the least static stability (N^2 + db/dz)/N^2 of the window's output times
-is what the grid model's own run printed (an overturned window is not
-scored against a steady flow without saying so: see its log).
+momentum flux M(z)/M_L over the window and over each Long form's. Whether
+the window has overturned isentropes is not checked here: the grid model's
+own run prints the least static stability (N^2 + db/dz)/N^2 of each output
+time, and a run that blew up is named in the header line.
 
     PYTHONPATH=tools /usr/bin/python3 bench/trex_baseline/trex_grid_long.py GRID.npz \\
         [--windows 10800 14400 14400 18000] [--window 40000] [--top 19000]

@@ -214,14 +214,17 @@ private:
   void negate_momenta();
   // Undoes the last `steps` whole steps: flip, step, flip.
   void rewind(long long steps);
-  // The conveyor calibration a state holds replaces the one this setup
-  // computed; a state without one (an older snapshot) keeps it.
+  // The conveyor calibration a state holds is the one the run uses (a
+  // restart engine calibrates none). A state without one (a snapshot
+  // written before snapshots kept the table) takes the one a fresh set-up
+  // of the scene calibrates, which every rank builds; the calibration comes
+  // before the relaxation, so that set-up skips it.
   void import_calibration(const StateRecord& record) {
     if (record.conveyor.empty()) {
-      // A snapshot written before snapshots kept the table: the one a
-      // fresh set-up of the scene calibrates (every rank builds it).
       if (scene_.terrain.enabled) {
-        const Simulation fresh(scene_, info_.lattice, EngineStart::fresh);
+        Scene unrelaxed = scene_;
+        unrelaxed.relaxation_steps = 0;
+        const Simulation fresh(unrelaxed, info_.lattice, EngineStart::fresh);
         atmosphere_.walls.use_calibration(fresh.atmosphere_.walls.calibration());
       }
       return;

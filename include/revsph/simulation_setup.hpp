@@ -87,13 +87,14 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
   // A restart takes the masses, constants and the conveyor's calibration
   // from its record, so it skips the density matching that sets them (and
   // calibrates only for a record without the table: import_calibration).
+  const bool fresh = start == EngineStart::fresh;
   auto density_again = [&](LatticeState<Dim, Number>& state) { forces_.density_at_positions(state, failure_, 0); };
   density_again(state_);
-  if (scene.density_matching_sweeps > 0 && start == EngineStart::fresh) {
+  if (scene.density_matching_sweeps > 0 && fresh) {
     info_.setup_steps.push_back(match_profile_density(state_, density_again, scene, scene.density_matching_sweeps));
   }
   assign_eos_constants(scene, forces_, state_, hydrostatic_by_id, entropy_by_id);
-  if (scene.terrain.enabled && start == EngineStart::fresh) atmosphere_.walls.calibrate(state_, scene.spacing, over_ranks);
+  if (scene.terrain.enabled && fresh) atmosphere_.walls.calibrate(state_, scene.spacing, over_ranks);
   if (scene.density_method == DensityMethod::continuity) {
     // From here on the summation density at t = 0 is the state's start value.
     state_.continuity = true;
@@ -102,7 +103,7 @@ Simulation<Dim, Number>::Simulation(const Scene& scene, const LatticeChoice& lat
                           "stays reversible; it is not a function of the positions, so no Hamiltonian is conserved exactly");
   }
   compute_forces();
-  if (scene.relaxation_steps > 0 && start == EngineStart::fresh) relax(scene.relaxation_steps, scene.relaxation_damping);
+  if (scene.relaxation_steps > 0 && fresh) relax(scene.relaxation_steps, scene.relaxation_damping);
   if (scene.wave_mode.enabled) agreed([&] { info_.setup_steps.push_back(excite_wave_mode(state_, scene)); });
   if (scene.terrain.enabled) info_.terms.push_back(describe_terrain(scene.terrain, name_of(scene.terrain.shape)));
   if (scene.has_flow()) {
